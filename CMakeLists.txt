@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.21)
+project(icetraj VERSION 0.1.0 LANGUAGES CXX)
+
+option(ICETRAJ_ENABLE_TESTS "Build GoogleTest suites" ON)
+option(ICETRAJ_ENABLE_BENCHMARKS "Build Google Benchmark binaries" ON)
+# PERFORMANCE.md: on this CPU -march=native prefers 256-bit vectors; 512-bit was worth 1.47x.
+option(ICETRAJ_NATIVE_ARCH "Compile for this machine (-march=native -mprefer-vector-width=512)" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+
+# Shared warning and optimisation flags (cf. pbrt_warnings / pbrt_opt).
+add_library(icetraj_warnings INTERFACE)
+target_compile_options(icetraj_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local)
+add_library(icetraj_opt INTERFACE)
+# -fno-math-errno lets sqrt vectorise without fast-math (PERFORMANCE.md); results stay IEEE.
+target_compile_options(icetraj_opt INTERFACE -fno-math-errno)
+if(ICETRAJ_NATIVE_ARCH)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag("-march=native -mprefer-vector-width=512" ICETRAJ_HAS_NATIVE)
+  if(ICETRAJ_HAS_NATIVE)
+    target_compile_options(icetraj_opt INTERFACE -march=native -mprefer-vector-width=512)
+  endif()
+endif()
+
+add_subdirectory(kernel)
+add_subdirectory(io)
+add_subdirectory(tools)
+
+if(ICETRAJ_ENABLE_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ICETRAJ_ENABLE_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

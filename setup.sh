@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs the Debian packages icetraj needs, then configures and builds a Release tree in build/.
+# Usage: ./setup.sh [extra cmake args...]      (as root, or with sudo available)
+set -euo pipefail
+cd "$(dirname "$0")"
+
+PACKAGES=(
+  cmake g++ make pkg-config
+  libeigen3-dev libembree-dev libsuitesparse-dev libyaml-cpp-dev
+  libgtest-dev libgmock-dev libbenchmark-dev librandom123-dev libcli11-dev libfmt-dev zlib1g-dev
+  python3-matplotlib python3-numpy
+)
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup.sh: installing ${missing[*]}"
+  $SUDO apt-get update
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@"
+cmake --build build -j "$(nproc)"
+echo "setup.sh: built. Try: build/tools/icetraj-batch cases/uniform_2d_square.yaml"
