@@ -1,0 +1,144 @@
+#include "kernel/batch.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "kernel/error.hpp"
+
+namespace icetraj::kernel {
+
+namespace {
+std::size_t padTo(std::size_t n, std::size_t m) { return (n + m - 1) / m * m; }
+
+Mat3 inverse(const Mat3& a) {
+  const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+                     a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+                     a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+  if (!(std::fabs(det) > 0) || !std::isfinite(det)) throw InputError("fragment inertia matrix is singular");
+  Mat3 r;
+  r[0][0] = (a[1][1] * a[2][2] - a[1][2] * a[2][1]) / det;
+  r[0][1] = (a[0][2] * a[2][1] - a[0][1] * a[2][2]) / det;
+  r[0][2] = (a[0][1] * a[1][2] - a[0][2] * a[1][1]) / det;
+  r[1][0] = (a[1][2] * a[2][0] - a[1][0] * a[2][2]) / det;
+  r[1][1] = (a[0][0] * a[2][2] - a[0][2] * a[2][0]) / det;
+  r[1][2] = (a[0][2] * a[1][0] - a[0][0] * a[1][2]) / det;
+  r[2][0] = (a[1][0] * a[2][1] - a[1][1] * a[2][0]) / det;
+  r[2][1] = (a[0][1] * a[2][0] - a[0][0] * a[2][1]) / det;
+  r[2][2] = (a[0][0] * a[1][1] - a[0][1] * a[1][0]) / det;
+  return r;
+}
+}  // namespace
+
+ParticleBatch::ParticleBatch(Model model, std::size_t n) : model_(model), n_(n), np_(padTo(std::max<std::size_t>(n, 1), kLanes)) {
+  state_.assign(col::kCount * np_, 0.0);
+  params_.assign(par::kCount * np_, 0.0);
+  // Padding and unused lanes hold a harmless fragment so vector loops compute finite values.
+  for (std::size_t i = 0; i < np_; ++i) {
+    state_[col::kQ1 * np_ + i] = model == Model::Dof6 ? 1.0 : 0.0;
+    for (int p : {par::kMass, par::kInvMass, par::kIxx, par::kIyy, par::kIzz, par::kJxx, par::kJyy, par::kJzz,
+                  par::kArea, par::kChord, par::kLiftFactor, par::kDragFactor})
+      params_[std::size_t(p) * np_ + i] = 1.0;
+  }
+  t_.assign(np_, 0.0);
+  cell_.assign(np_, -1);
+  status_.assign(np_, Status::Timeout);
+  events_.assign(np_, LaneEvent{});
+  y0_.assign(col::kCount * np_, 0.0);
+  ys_.assign(col::kCount * np_, 0.0);
+  acc_.assign(col::kCount * np_, 0.0);
+  air_.assign(3 * np_, 0.0);
+  rho_.assign(np_, 1.0);
+  active_.assign(np_, 0.0);
+  piece0_.assign(np_, 0.0);
+  switched_.assign(np_, 0.0);
+  last_switch_.assign(np_, -10.0);
+  side_.assign(np_, -1.0);
+  flow_flag_.assign(np_, 0);
+  stage_flag_.assign(np_, 0);
+  active8_.assign(np_, 0);
+  cell_stage_.assign(np_, -1);
+}
+
+void ParticleBatch::set(std::size_t i, const FragmentState& s, const FragmentParams& p, double t0) {
+  ICETRAJ_CHECK(i < n_, "lane out of range");
+  auto st = [&](int c) -> double& { return state_[std::size_t(c) * np_ + i]; };
+  auto pr = [&](int c) -> double& { return params_[std::size_t(c) * np_ + i]; };
+  for (int k = 0; k < 3; ++k) {
+    st(col::kX + k) = s.position[k];
+    st(col::kU + k) = s.velocity[k];
+  }
+  if (model_ == Model::Dof6) {
+    const double n = std::sqrt(s.q[0] * s.q[0] + s.q[1] * s.q[1] + s.q[2] * s.q[2] + s.q[3] * s.q[3]);
+    if (!(n > 0)) throw InputError("release quaternion has zero norm");
+    for (int k = 0; k < 4; ++k) st(col::kQ1 + k) = s.q[k] / n;
+    for (int k = 0; k < 3; ++k) st(col::kP + k) = s.body_rates[k];
+  } else {
+    st(col::kDelta) = s.delta;
+    st(col::kDeltaRate) = s.delta_rate;
+    for (int c = col::kDeltaRate + 1; c < col::kCount; ++c) st(c) = 0.0;
+  }
+  if (!(p.mass > 0) || !std::isfinite(p.mass)) throw InputError("fragment mass must be > 0");
+  pr(par::kMass) = p.mass;
+  pr(par::kInvMass) = 1.0 / p.mass;
+  const Mat3& I = p.inertia;
+  pr(par::kIxx) = I[0][0];
+  pr(par::kIyy) = I[1][1];
+  pr(par::kIzz) = I[2][2];
+  pr(par::kIxy) = I[0][1];
+  pr(par::kIyz) = I[1][2];
+  pr(par::kIxz) = I[0][2];
+  if (model_ == Model::Dof6) {
+    const Mat3 J = inverse(I);
+    pr(par::kJxx) = J[0][0];
+    pr(par::kJyy) = J[1][1];
+    pr(par::kJzz) = J[2][2];
+    pr(par::kJxy) = J[0][1];
+    pr(par::kJyz) = J[1][2];
+    pr(par::kJxz) = J[0][2];
+  } else {
+    if (!(I[1][1] > 0)) throw InputError("fragment pitch inertia (body y) must be > 0");
+    pr(par::kJyy) = 1.0 / I[1][1];
+  }
+  pr(par::kArea) = p.area;
+  pr(par::kChord) = p.chord;
+  pr(par::kDampX) = p.damping[0];
+  pr(par::kDampY) = p.damping[1];
+  pr(par::kDampZ) = p.damping[2];
+  pr(par::kLiftFactor) = p.lift_factor;
+  pr(par::kDragFactor) = p.drag_factor;
+  t_[i] = t0;
+  cell_[i] = -1;
+  status_[i] = Status::Active;
+  events_[i] = LaneEvent{};
+  last_switch_[i] = -10.0;
+  side_[i] = 0.0;  // set by the integrator on its first step
+}
+
+FragmentState ParticleBatch::get(std::size_t i) const {
+  auto st = [&](int c) { return state_[std::size_t(c) * np_ + i]; };
+  FragmentState s;
+  for (int k = 0; k < 3; ++k) {
+    s.position[k] = st(col::kX + k);
+    s.velocity[k] = st(col::kU + k);
+  }
+  if (model_ == Model::Dof6) {
+    for (int k = 0; k < 4; ++k) s.q[k] = st(col::kQ1 + k);
+    for (int k = 0; k < 3; ++k) s.body_rates[k] = st(col::kP + k);
+  } else {
+    s.delta = st(col::kDelta);
+    s.delta_rate = st(col::kDeltaRate);
+  }
+  return s;
+}
+
+void ParticleBatch::finish(std::size_t i, Status s) {
+  status_[i] = s;
+  events_[i].t = t_[i];
+  events_[i].state = get(i);
+}
+
+std::size_t ParticleBatch::activeCount() const {
+  return static_cast<std::size_t>(std::count(status_.begin(), status_.begin() + n_, Status::Active));
+}
+
+}  // namespace icetraj::kernel

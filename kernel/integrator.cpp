@@ -1,0 +1,610 @@
+#include "kernel/integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "kernel/detail/rhs.hpp"
+#include "kernel/error.hpp"
+#include "kernel/flat_plate.hpp"
+#include "kernel/rotation.hpp"
+
+namespace icetraj::kernel {
+
+using detail::LaneParams;
+using detail::RhsContext;
+
+namespace {
+
+// Lanes are stepped in tiles so that a tile's state, workspace and parameters stay in L1/L2
+// whatever the batch size; one flowfield call per tile per stage.
+constexpr std::size_t kTile = 128;
+
+struct Ctx {
+  RhsContext rhs;
+  double h = 1e-4, t_max = 5;
+  double rho = 1.225;
+  Vec3 w{0, 0, 0};  // uniform air velocity
+  const FlowField* flow = nullptr;
+  bool uniform = true, density_field = false;
+  bool has_plane = false;
+  Vec3 pp{0, 0, 0}, pn{1, 0, 0};
+  bool stop_on_impact = true, locate = true;
+};
+
+// ---- scalar helpers for the rare lanes that need attention -------------------------------
+
+struct Air {
+  double wx, wy, wz, rho;
+  std::uint8_t flag;
+};
+
+Air airAt(const Ctx& C, const double* s, std::int32_t* cell) {
+  if (C.uniform) return {C.w[0], C.w[1], C.w[2], C.rho, kFlowOk};
+  double x = s[col::kX], y = s[col::kY], z = s[col::kZ], u = 0, v = 0, w = 0, rho = C.rho;
+  std::uint8_t act = 1, flag = kFlowOk;
+  std::int32_t c = cell ? *cell : -1;
+  FlowQuery q;
+  q.n = 1;
+  q.x = &x;
+  q.y = &y;
+  q.z = &z;
+  q.active = &act;
+  q.u = &u;
+  q.v = &v;
+  q.w = &w;
+  q.rho = &rho;
+  q.cell = &c;
+  q.flag = &flag;
+  C.flow->sample(q);
+  if (cell) *cell = c;
+  return {u, v, w, C.density_field ? rho : C.rho, flag};
+}
+
+template <class Rhs>
+double evalScalar(const Ctx& C, const double* s, const LaneParams& p, double lock, double* k, std::int32_t* cell) {
+  const Air a = airAt(C, s, cell);
+  return Rhs::eval(C.rhs, s, a.wx, a.wy, a.wz, a.rho, p, lock, k);
+}
+
+/// One scalar RK4 step of size h with the aerodynamic piece held at lock.
+template <class Rhs>
+void rk4Scalar(const Ctx& C, const double* s0, double h, const LaneParams& p, double lock, double* out,
+               std::int32_t* cell) {
+  constexpr int D = Rhs::kDim;
+  double k[D], s[D], acc[D];
+  evalScalar<Rhs>(C, s0, p, lock, k, cell);
+  for (int c = 0; c < D; ++c) {
+    acc[c] = s0[c] + h / 6 * k[c];
+    s[c] = s0[c] + h / 2 * k[c];
+  }
+  evalScalar<Rhs>(C, s, p, lock, k, cell);
+  for (int c = 0; c < D; ++c) {
+    acc[c] += h / 3 * k[c];
+    s[c] = s0[c] + h / 2 * k[c];
+  }
+  evalScalar<Rhs>(C, s, p, lock, k, cell);
+  for (int c = 0; c < D; ++c) {
+    acc[c] += h / 3 * k[c];
+    s[c] = s0[c] + h * k[c];
+  }
+  evalScalar<Rhs>(C, s, p, lock, k, cell);
+  for (int c = 0; c < D; ++c) out[c] = acc[c] + h / 6 * k[c];
+}
+
+/// Cubic Hermite interpolant of a state over a step of size h, at theta in [0, 1].
+template <int D>
+void hermite(const double* y0, const double* f0, const double* y1, const double* f1, double h, double th, double* out) {
+  const double t2 = th * th, t3 = t2 * th;
+  const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + th, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
+  for (int c = 0; c < D; ++c) out[c] = h00 * y0[c] + h10 * h * f0[c] + h01 * y1[c] + h11 * h * f1[c];
+}
+
+/// Root of g on [0, 1] with g(0) <= 0 < g(1), by the Illinois variant of regula falsi.
+template <class G>
+double illinois(G&& g, double g0, double g1) {
+  double a = 0, b = 1, fa = g0, fb = g1;
+  int side = 0;
+  for (int it = 0; it < 80 && b - a > 1e-13; ++it) {
+    double c = (fa * b - fb * a) / (fa - fb);
+    if (!(c > a && c < b)) c = 0.5 * (a + b);
+    const double fc = g(c);
+    if (fc > 0) {
+      b = c;
+      fb = fc;
+      if (side == -1) fa *= 0.5;
+      side = -1;
+    } else {
+      a = c;
+      fa = fc;
+      if (side == 1) fb *= 0.5;
+      side = 1;
+    }
+  }
+  return b;  // the first point past the switch (g > 0), so the new piece applies after it
+}
+
+template <class Rhs>
+void loadLane(const double* base, std::size_t np, std::size_t i, double* s) {
+  for (int c = 0; c < Rhs::kDim; ++c) s[c] = base[std::size_t(c) * np + i];
+}
+template <class Rhs>
+void storeLane(double* base, std::size_t np, std::size_t i, const double* s) {
+  for (int c = 0; c < Rhs::kDim; ++c) base[std::size_t(c) * np + i] = s[c];
+}
+
+/// Discontinuity locking: the vector pass integrated lane i with the piece of the step's start
+/// held fixed. Where the state left that piece, find the switch on the Hermite interpolant,
+/// integrate to it with the old piece and on from it with the new one (at most three switches).
+template <class Rhs>
+void relocateSwitch(const Ctx& C, const double* y0, const double* y1locked, double p0, const LaneParams& p,
+                    double* out, std::int32_t* cell) {
+  constexpr int D = Rhs::kDim;
+  double ya[D], yb[D];
+  std::copy(y0, y0 + D, ya);
+  std::copy(y1locked, y1locked + D, yb);
+  double piece = p0, remaining = C.h;
+  for (int sw = 0; sw < 3; ++sw) {
+    Air a0 = airAt(C, ya, cell), a1 = airAt(C, yb, cell);
+    const double g0 = Rhs::exitValue(ya, a0.wx, a0.wy, a0.wz, piece);
+    const double g1 = Rhs::exitValue(yb, a1.wx, a1.wy, a1.wz, piece);
+    if (!(g1 > 0) || !(g0 <= 0)) break;  // grazing or no switch left: accept the locked step
+    double f0[D], f1[D], yt[D];
+    evalScalar<Rhs>(C, ya, p, piece, f0, cell);
+    evalScalar<Rhs>(C, yb, p, piece, f1, cell);
+    const double h = remaining;
+    const double th = illinois(
+        [&](double t) {
+          hermite<D>(ya, f0, yb, f1, h, t, yt);
+          const Air at = airAt(C, yt, cell);
+          return Rhs::exitValue(yt, at.wx, at.wy, at.wz, piece);
+        },
+        g0, g1);
+    const double next = Rhs::pieceAt(yb, a1.wx, a1.wy, a1.wz);
+    double ymid[D];
+    rk4Scalar<Rhs>(C, ya, th * h, p, piece, ymid, cell);
+    remaining = (1 - th) * h;
+    piece = next;
+    std::copy(ymid, ymid + D, ya);
+    rk4Scalar<Rhs>(C, ya, remaining, p, piece, yb, cell);
+    const Air ae = airAt(C, yb, cell);
+    if (Rhs::pieceAt(yb, ae.wx, ae.wy, ae.wz) == piece) break;
+  }
+  std::copy(yb, yb + D, out);
+}
+
+template <class Rhs>
+FragmentState toFragmentState(const double* s) {
+  FragmentState f;
+  for (int k = 0; k < 3; ++k) {
+    f.position[k] = s[col::kX + k];
+    f.velocity[k] = s[col::kU + k];
+  }
+  if constexpr (Rhs::kDim == 13) {
+    for (int k = 0; k < 4; ++k) f.q[k] = s[col::kQ1 + k];
+    for (int k = 0; k < 3; ++k) f.body_rates[k] = s[col::kP + k];
+  } else {
+    f.delta = s[col::kDelta];
+    f.delta_rate = s[col::kDeltaRate];
+  }
+  return f;
+}
+
+/// State at theta of the step: position and velocity on the Hermite interpolant (positions'
+/// derivatives are the velocity states), orientation and rates linear (quaternion renormalised).
+template <class Rhs>
+FragmentState stateAt(const double* y0, const double* y1, double h, double th) {
+  constexpr int D = Rhs::kDim;
+  double s[D];
+  const double t2 = th * th, t3 = t2 * th;
+  const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + th, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
+  const double d00 = 6 * t2 - 6 * th, d10 = 3 * t2 - 4 * th + 1, d01 = -6 * t2 + 6 * th, d11 = 3 * t2 - 2 * th;
+  for (int k = 0; k < 3; ++k) {
+    const double p0 = y0[col::kX + k], p1 = y1[col::kX + k], v0 = y0[col::kU + k], v1 = y1[col::kU + k];
+    s[col::kX + k] = h00 * p0 + h10 * h * v0 + h01 * p1 + h11 * h * v1;
+    s[col::kU + k] = (d00 * p0 + d10 * h * v0 + d01 * p1 + d11 * h * v1) / h;
+  }
+  for (int c = col::kDelta; c < D; ++c) s[c] = (1 - th) * y0[c] + th * y1[c];
+  if constexpr (D == 13) {
+    double n = 0;
+    for (int k = 0; k < 4; ++k) n += s[col::kQ1 + k] * s[col::kQ1 + k];
+    n = std::sqrt(n);
+    for (int k = 0; k < 4; ++k) s[col::kQ1 + k] /= n;
+  } else {
+    // delta on its own Hermite interpolant (its derivative is the rate state)
+    s[col::kDelta] = h00 * y0[col::kDelta] + h10 * h * y0[col::kDeltaRate] + h01 * y1[col::kDelta] +
+                     h11 * h * y1[col::kDeltaRate];
+  }
+  return toFragmentState<Rhs>(s);
+}
+
+double planeDistance(const Ctx& C, const double* s) {
+  return C.pn[0] * (s[col::kX] - C.pp[0]) + C.pn[1] * (s[col::kY] - C.pp[1]) + C.pn[2] * (s[col::kZ] - C.pp[2]);
+}
+
+/// The lane-by-lane work after the vectorised step, for lanes flagged for attention.
+template <class Rhs>
+void attend(const Ctx& C, ParticleBatch& b, std::size_t i, double* y, const double* y0, const double* prm,
+            std::size_t np, const double* piece0, const double* switched, double* last_switch, const double* side,
+            std::int64_t step_no, const double* t, std::int32_t* cell, Status* status, LaneEvent* events) {
+  constexpr int D = Rhs::kDim;
+  double s0[D], s1[D];
+  loadLane<Rhs>(y0, np, i, s0);
+  loadLane<Rhs>(y, np, i, s1);
+  const LaneParams p = detail::loadParams(prm, np, i);
+  if constexpr (Rhs::kPieces) {
+    if (switched[i] != 0.0 && C.locate) {
+      // A lane that switched in the previous step too is chattering about an attracting jump
+      // (the broadside Cm step at 90 deg): the locked step is kept, which is the first-order
+      // sliding approximation; locating every crossing there would buy nothing.
+      if (last_switch[i] != static_cast<double>(step_no - 1)) {
+        relocateSwitch<Rhs>(C, s0, s1, piece0[i], p, s1, cell + i);
+        storeLane<Rhs>(y, np, i, s1);
+      }
+      last_switch[i] = static_cast<double>(step_no);
+    }
+  }
+  const double t0 = t[i] - C.h;
+  bool finite = true;
+  for (int c = 0; c < D; ++c) finite = finite && std::isfinite(s1[c]);
+  if (!finite) {
+    status[i] = Status::Failed;
+    events[i].t = t0;
+    events[i].state = toFragmentState<Rhs>(s0);
+    events[i].flow_flag = kFlowFailed;
+    for (int c = 0; c < D; ++c) y[std::size_t(c) * np + i] = s0[c];
+    return;
+  }
+  // Candidate events inside this step, by theta; the earliest wins.
+  double best = 2.0;
+  Status what = Status::Active;
+  std::uint8_t flag_at = kFlowOk;
+  if (!C.uniform) {
+    const Air a1 = airAt(C, s1, cell + i);
+    const bool wall = a1.flag == kFlowWall && C.stop_on_impact;
+    const bool bad = a1.flag == kFlowOutside || a1.flag == kFlowFailed;
+    if (wall || bad) {
+      // Bisection on the Hermite path for the first flagged point.
+      double lo = 0, hi = 1;
+      for (int it = 0; it < 50; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        const FragmentState f = stateAt<Rhs>(s0, s1, C.h, mid);
+        double sm[D];
+        std::copy(s1, s1 + D, sm);
+        for (int k = 0; k < 3; ++k) sm[col::kX + k] = f.position[k];
+        const Air am = airAt(C, sm, cell + i);
+        const bool hit = (am.flag == kFlowWall && C.stop_on_impact) || am.flag == kFlowOutside || am.flag == kFlowFailed;
+        (hit ? hi : lo) = mid;
+      }
+      best = hi;
+      flag_at = a1.flag;
+      what = a1.flag == kFlowWall ? Status::Impact : (a1.flag == kFlowOutside ? Status::LeftDomain : Status::Failed);
+    }
+  }
+  if (C.has_plane) {
+    const double d0 = planeDistance(C, s0) * side[i], d1 = planeDistance(C, s1) * side[i];
+    if (d1 <= 0 && d0 > 0) {
+      // -side n.(P(theta) - p) on the position Hermite cubic: <= 0 before the plane, > 0 past it.
+      auto g = [&](double th) {
+        const FragmentState f = stateAt<Rhs>(s0, s1, C.h, th);
+        double sp[col::kCount] = {};
+        for (int k = 0; k < 3; ++k) sp[col::kX + k] = f.position[k];
+        return -side[i] * planeDistance(C, sp);
+      };
+      const double th = illinois(g, -d0, d1 == 0 ? 1e-300 : -d1);
+      if (th < best) {
+        best = th;
+        what = Status::Crossed;
+        flag_at = kFlowOk;
+      }
+    }
+  }
+  if (what == Status::Active && t[i] >= C.t_max - 1e-9 * C.h) {
+    best = 1.0;
+    what = Status::Timeout;
+  }
+  if (what != Status::Active) {
+    status[i] = what;
+    events[i].t = t0 + best * C.h;
+    events[i].state = best >= 1.0 ? toFragmentState<Rhs>(s1) : stateAt<Rhs>(s0, s1, C.h, best);
+    events[i].flow_flag = flag_at;
+  }
+  (void)b;
+}
+
+template <class Rhs, bool kUniform, int S>
+inline void stageLoop(const Ctx& C, std::size_t i0, std::size_t i1, std::size_t np, double* __restrict y,
+                      const double* __restrict y0, double* __restrict ys, double* __restrict acc,
+                      const double* __restrict prm, const double* __restrict air, const double* __restrict rhoa,
+                      const double* __restrict act, double* __restrict piece0, double* __restrict switched) {
+  constexpr int D = Rhs::kDim;
+  const double h = C.h;
+  const double* __restrict in = S == 0 ? y0 : ys;
+#pragma omp simd
+  for (std::size_t i = i0; i < i1; ++i) {
+    double s[D], k[D];
+    for (int c = 0; c < D; ++c) s[c] = in[std::size_t(c) * np + i];
+    double wx, wy, wz, rho;
+    if constexpr (kUniform) {
+      wx = C.w[0];
+      wy = C.w[1];
+      wz = C.w[2];
+      rho = C.rho;
+    } else {
+      wx = air[i];
+      wy = air[np + i];
+      wz = air[2 * np + i];
+      rho = rhoa[i];
+    }
+    const LaneParams p = detail::loadParams(prm, np, i);
+    const double lock = S == 0 ? -1.0 : piece0[i];
+    const double pa = Rhs::eval(C.rhs, s, wx, wy, wz, rho, p, lock, k);
+    if constexpr (S == 0) {
+      piece0[i] = pa;
+    } else if constexpr (Rhs::kPieces) {
+      switched[i] = pa != lock ? 1.0 : switched[i];
+    }
+    for (int c = 0; c < D; ++c) {
+      const std::size_t j = std::size_t(c) * np + i;
+      const double base = y0[j];
+      if constexpr (S == 0) {
+        acc[j] = base + (h / 6) * k[c];
+        ys[j] = base + (h / 2) * k[c];
+      } else if constexpr (S == 1) {
+        acc[j] += (h / 3) * k[c];
+        ys[j] = base + (h / 2) * k[c];
+      } else if constexpr (S == 2) {
+        acc[j] += (h / 3) * k[c];
+        ys[j] = base + h * k[c];
+      } else {
+        const double ynew = acc[j] + (h / 6) * k[c];
+        y[j] = act[i] != 0.0 ? ynew : y[j];
+      }
+    }
+  }
+}
+
+}  // namespace
+
+// ---- the instantiated kernels --------------------------------------------------------------
+
+struct Integrator::Impl {
+  Ctx C;
+  void (*step)(const Ctx&, ParticleBatch&) = nullptr;
+
+  template <class Rhs, bool kUniform>
+  static void sampleTile(const Ctx& C, ParticleBatch& b, std::size_t i0, std::size_t i1, const double* pos) {
+    const std::size_t np = b.np_;
+    FlowQuery q;
+    q.n = i1 - i0;
+    q.x = pos + i0;
+    q.y = pos + np + i0;
+    q.z = pos + 2 * np + i0;
+    q.active = b.active8_.data() + i0;
+    q.u = b.air_.data() + i0;
+    q.v = b.air_.data() + np + i0;
+    q.w = b.air_.data() + 2 * np + i0;
+    q.rho = b.rho_.data() + i0;
+    q.cell = b.cell_stage_.data() + i0;
+    q.flag = b.flow_flag_.data() + i0;
+    C.flow->sample(q);
+    for (std::size_t i = i0; i < i1; ++i) {
+      if (!C.density_field) b.rho_[i] = C.rho;
+      b.stage_flag_[i] = std::max(b.stage_flag_[i], b.flow_flag_[i]);
+    }
+  }
+
+  template <class Rhs, bool kUniform>
+  static void stepImpl(const Ctx& C, ParticleBatch& b) {
+    constexpr int D = Rhs::kDim;
+    const std::size_t np = b.np_, n = b.n_;
+    double* y = b.state_.data();
+    double* y0 = b.y0_.data();
+    double* ys = b.ys_.data();
+    double* acc = b.acc_.data();
+    const double* prm = b.params_.data();
+    double* act = b.active_.data();
+    for (std::size_t i = 0; i < np; ++i) {
+      const bool a = i < n && b.status_[i] == Status::Active;
+      act[i] = a ? 1.0 : 0.0;
+      b.active8_[i] = a;
+      b.switched_[i] = 0.0;
+      b.stage_flag_[i] = kFlowOk;
+      if (a && b.side_[i] == 0.0) {  // first step of this lane: which side of the stop plane it starts on
+        double s[D];
+        loadLane<Rhs>(y, np, i, s);
+        b.side_[i] = C.has_plane && planeDistance(C, s) > 0 ? 1.0 : -1.0;
+        // side_ is the sign of n.(x - p) at release; a crossing makes it change sign.
+      }
+    }
+    std::memcpy(y0, y, sizeof(double) * D * np);
+    if (!kUniform) std::copy(b.cell_.begin(), b.cell_.end(), b.cell_stage_.begin());
+    for (std::size_t t0 = 0; t0 < np; t0 += kTile) {
+      const std::size_t t1 = std::min(np, t0 + kTile);
+      if (!kUniform) sampleTile<Rhs, kUniform>(C, b, t0, t1, y0);
+      stageLoop<Rhs, kUniform, 0>(C, t0, t1, np, y, y0, ys, acc, prm, b.air_.data(), b.rho_.data(), act,
+                                  b.piece0_.data(), b.switched_.data());
+      if (!kUniform) sampleTile<Rhs, kUniform>(C, b, t0, t1, ys);
+      stageLoop<Rhs, kUniform, 1>(C, t0, t1, np, y, y0, ys, acc, prm, b.air_.data(), b.rho_.data(), act,
+                                  b.piece0_.data(), b.switched_.data());
+      if (!kUniform) sampleTile<Rhs, kUniform>(C, b, t0, t1, ys);
+      stageLoop<Rhs, kUniform, 2>(C, t0, t1, np, y, y0, ys, acc, prm, b.air_.data(), b.rho_.data(), act,
+                                  b.piece0_.data(), b.switched_.data());
+      if (!kUniform) sampleTile<Rhs, kUniform>(C, b, t0, t1, ys);
+      stageLoop<Rhs, kUniform, 3>(C, t0, t1, np, y, y0, ys, acc, prm, b.air_.data(), b.rho_.data(), act,
+                                  b.piece0_.data(), b.switched_.data());
+    }
+    if (!kUniform) {
+      // The first stage's cell is the hint for the next step's walk (the mesh issue uses it).
+      for (std::size_t i = 0; i < np; ++i)
+        if (act[i] != 0.0) b.cell_[i] = b.cell_stage_[i];
+    }
+    ++b.steps_;
+    // Cheap vectorisable screening; the rare lanes that need more go to attend().
+    double* t = b.t_.data();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (act[i] == 0.0) continue;
+      t[i] += C.h;
+      bool need = t[i] >= C.t_max - 1e-9 * C.h || b.switched_[i] != 0.0 || b.stage_flag_[i] != kFlowOk;
+      double sum = 0;
+      for (int c = 0; c < D; ++c) sum += y[std::size_t(c) * np + i];
+      need = need || !std::isfinite(sum);
+      if (C.has_plane) {
+        double s[D];
+        loadLane<Rhs>(y, np, i, s);
+        need = need || planeDistance(C, s) * b.side_[i] <= 0;
+      }
+      if (need)
+        attend<Rhs>(C, b, i, y, y0, prm, np, b.piece0_.data(), b.switched_.data(), b.last_switch_.data(),
+                    b.side_.data(), b.steps_ - 1, t, b.cell_.data(), b.status_.data(), b.events_.data());
+    }
+  }
+
+  template <class Rhs>
+  void choose() {
+    step = C.uniform ? &stepImpl<Rhs, true> : &stepImpl<Rhs, false>;
+  }
+};
+
+Integrator::Integrator(const IntegratorConfig& cfg, const FlowField& flow)
+    : cfg_(cfg), flow_(flow), impl_(std::make_unique<Impl>()) {
+  if (!(cfg.dt > 0) || !std::isfinite(cfg.dt)) throw InputError("integration.dt must be > 0");
+  if (!(cfg.t_max > 0) || !std::isfinite(cfg.t_max)) throw InputError("integration.t_max must be > 0");
+  Ctx& C = impl_->C;
+  C.rhs.gx = cfg.gravity[0];
+  C.rhs.gy = cfg.gravity[1];
+  C.rhs.gz = cfg.gravity[2];
+  C.rhs.cd0 = cfg.side_force_coefficient;
+  C.rhs.sphere_cd = cfg.sphere_drag_coefficient;
+  C.rhs.quat_gain = cfg.quaternion_gain;
+  C.rhs.table = cfg.table;
+  C.rhs.table6 = cfg.table6;
+  C.h = cfg.dt;
+  C.t_max = cfg.t_max;
+  C.rho = cfg.air_density;
+  C.flow = &flow;
+  C.uniform = flow.isUniform();
+  C.w = flow.uniformVelocity();
+  C.density_field = flow.hasDensity();
+  C.has_plane = cfg.stop_plane.has_value();
+  if (C.has_plane) {
+    C.pp = cfg.stop_plane->point;
+    C.pn = cfg.stop_plane->normal;
+    const double nn = std::sqrt(C.pn[0] * C.pn[0] + C.pn[1] * C.pn[1] + C.pn[2] * C.pn[2]);
+    if (!(nn > 0)) throw InputError("stop.plane: the normal has zero length");
+    for (double& x : C.pn) x /= nn;
+  }
+  C.stop_on_impact = cfg.stop_on_impact;
+  C.locate = cfg.locate_switches;
+  using namespace detail;
+  const bool three = cfg.model == Model::Dof3;
+  auto need = [](const void* t, const char* what) {
+    if (!t) throw InputError(std::string("aero.model: ") + what + " needs aero.table");
+  };
+  if (cfg.model == Model::Dof6) {
+    switch (cfg.aero) {
+      case AeroModel::FlatPlate6Dof: impl_->choose<Rhs6<Aero6FlatPlate>>(); break;
+      case AeroModel::Table6: need(cfg.table6, "table6"); impl_->choose<Rhs6<Aero6Table>>(); break;
+      case AeroModel::SphereDrag: impl_->choose<Rhs6<Aero6Sphere>>(); break;
+      case AeroModel::None: impl_->choose<Rhs6<Aero6None>>(); break;
+      default: throw InputError("aero.model: " + std::string(toString(cfg.aero)) + " is not a 6-DOF model (use flat_plate_6dof, table6, sphere_drag or none)");
+    }
+  } else {
+    auto pick = [&](auto three_tag, auto four_tag) {
+      if (three) impl_->choose<decltype(three_tag)>();
+      else impl_->choose<decltype(four_tag)>();
+    };
+    switch (cfg.aero) {
+      case AeroModel::FlatPlateEmpirical: pick(Rhs34<Aero34FlatPlate, false>{}, Rhs34<Aero34FlatPlate, true>{}); break;
+      case AeroModel::Table: need(cfg.table, "table"); pick(Rhs34<Aero34Table, false>{}, Rhs34<Aero34Table, true>{}); break;
+      case AeroModel::SphereDrag: pick(Rhs34<Aero34Sphere, false>{}, Rhs34<Aero34Sphere, true>{}); break;
+      case AeroModel::None: pick(Rhs34<Aero34None, false>{}, Rhs34<Aero34None, true>{}); break;
+      default: throw InputError("aero.model: " + std::string(toString(cfg.aero)) + " is not a 3/4-DOF model (use flat_plate_empirical, table, sphere_drag or none)");
+    }
+  }
+}
+
+Integrator::~Integrator() = default;
+
+void Integrator::step(ParticleBatch& batch) const {
+  if (batch.model() != cfg_.model) throw Error("Integrator::step: batch model differs from the integrator's");
+  impl_->step(impl_->C, batch);
+}
+
+Vec3 Integrator::airVelocity(const Vec3& p) const {
+  double s[col::kCount] = {};
+  s[col::kX] = p[0];
+  s[col::kY] = p[1];
+  s[col::kZ] = p[2];
+  const Air a = airAt(impl_->C, s, nullptr);
+  return {a.wx, a.wy, a.wz};
+}
+
+LaneDiagnostics Integrator::diagnose(const ParticleBatch& b, std::size_t i) const {
+  return diagnose(b, i, b.get(i));
+}
+
+LaneDiagnostics Integrator::diagnose(const ParticleBatch& b, std::size_t i, const FragmentState& f) const {
+  const Ctx& C = impl_->C;
+  double s[col::kCount] = {};
+  for (int k = 0; k < 3; ++k) {
+    s[col::kX + k] = f.position[k];
+    s[col::kU + k] = f.velocity[k];
+  }
+  LaneDiagnostics d;
+  const Air a = airAt(C, s, nullptr);
+  d.air = {a.wx, a.wy, a.wz};
+  const double vx = s[col::kU] - a.wx, vy = s[col::kV] - a.wy, vz = s[col::kW] - a.wz;
+  d.speed_rel = std::sqrt(vx * vx + vy * vy + vz * vz);
+  const std::size_t np = b.paddedSize();
+  const double lf = b.param(par::kLiftFactor)[i], df = b.param(par::kDragFactor)[i];
+  (void)np;
+  if (cfg_.model != Model::Dof6) {
+    s[col::kDelta] = f.delta;
+    double sa, ca, vp, rx, ry;
+    detail::Rhs34<detail::Aero34FlatPlate, true>::angleOfAttack(s, a.wx, a.wy, sa, ca, vp, rx, ry);
+    d.alpha = std::atan2(sa, ca);
+    if (cfg_.aero == AeroModel::FlatPlateEmpirical) {
+      flat_plate::coefficients(flat_plate::pieceOf(sa, ca), sa, ca, d.cl, d.cd, d.cm);
+    } else if (cfg_.aero == AeroModel::Table) {
+      const AeroCoeffs1 k = cfg_.table->eval(d.alpha);
+      d.cl = k.cl;
+      d.cd = k.cd;
+      d.cm = k.cm;
+    } else if (cfg_.aero == AeroModel::SphereDrag) {
+      d.cd = cfg_.sphere_drag_coefficient;
+    }
+    d.cl *= lf;
+    d.cd *= df;
+    return d;
+  }
+  for (int k = 0; k < 4; ++k) s[col::kQ1 + k] = f.q[k];
+  double vb[3];
+  detail::Rhs6<detail::Aero6None>::bodyVelocity(s, a.wx, a.wy, a.wz, vb);
+  d.alpha = std::atan2(vb[2], vb[0]);                                    // eq 3.64, four-quadrant
+  d.beta = d.speed_rel > 0 ? std::asin(std::clamp(vb[1] / d.speed_rel, -1.0, 1.0)) : 0.0;  // eq 3.65
+  double cf[3] = {0, 0, 0}, cmv[3] = {0, 0, 0};
+  if (cfg_.aero == AeroModel::FlatPlate6Dof) {
+    const int p = flat_plate::piece6(std::fabs(vb[2]), std::sqrt(vb[0] * vb[0] + vb[1] * vb[1]));
+    flat_plate::coefficients6(p, vb, cf, cmv, d.cl, d.cd, d.cm, lf, df);
+    return d;
+  }
+  detail::RhsContext rc = C.rhs;
+  if (cfg_.aero == AeroModel::Table6) detail::Aero6Table::coeffs(rc, vb, -1, lf, df, cf, cmv);
+  if (cfg_.aero == AeroModel::SphereDrag) detail::Aero6Sphere::coeffs(rc, vb, -1, lf, df, cf, cmv);
+  // Generic: drag along -v, lift the magnitude of the rest, Cm the body pitching moment.
+  if (d.speed_rel > 0) {
+    const double fv = (cf[0] * vb[0] + cf[1] * vb[1] + cf[2] * vb[2]) / d.speed_rel;
+    d.cd = -fv;
+    double perp = 0;
+    for (int k = 0; k < 3; ++k) {
+      const double c = cf[k] - fv * vb[k] / d.speed_rel;
+      perp += c * c;
+    }
+    d.cl = std::sqrt(perp);
+  }
+  d.cm = cmv[1];
+  return d;
+}
+
+}  // namespace icetraj::kernel

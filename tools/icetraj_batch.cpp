@@ -1,0 +1,2 @@
+// placeholder until the campaign driver lands
+int main() { return 0; }
