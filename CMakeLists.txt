@@ -25,8 +25,9 @@ find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 add_library(icetraj_warnings INTERFACE)
 target_compile_options(icetraj_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local)
 add_library(icetraj_opt INTERFACE)
-# -fno-math-errno lets sqrt vectorise without fast-math (PERFORMANCE.md); results stay IEEE.
-target_compile_options(icetraj_opt INTERFACE -fno-math-errno)
+# -fno-math-errno lets sqrt vectorise without fast-math (PERFORMANCE.md); -fno-trapping-math lets
+# the vectoriser if-convert guarded divisions (we never trap FP exceptions). Results stay IEEE.
+target_compile_options(icetraj_opt INTERFACE -fno-math-errno -fno-trapping-math)
 if(ICETRAJ_NATIVE_ARCH)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag("-march=native -mprefer-vector-width=512" ICETRAJ_HAS_NATIVE)

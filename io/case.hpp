@@ -158,6 +158,7 @@ struct Case {
   SourceLoc loc;                 // the case file
   int schema = 1;
   std::string name;
+  bool units_us = false;         // units: us (else si): how bare numbers were read; outputs stay SI
   kernel::Model model = kernel::Model::Dof3;  // required in the file
   // atmosphere (ISA)
   double pressure_altitude = 0;        // m

@@ -10,6 +10,14 @@ namespace icetraj::kernel {
 namespace {
 std::size_t padTo(std::size_t n, std::size_t m) { return (n + m - 1) / m * m; }
 
+// Column stride: a multiple of kLanes, but never a multiple of 4 KiB (512 doubles), where every
+// column of a lane would map to the same L1 set (4K aliasing: batch 4096 ran 1.6x slower than 64).
+std::size_t columnStride(std::size_t n, std::size_t lanes) {
+  std::size_t np = padTo(std::max<std::size_t>(n, 1), lanes);
+  if (np % 512 == 0) np += lanes;
+  return np;
+}
+
 Mat3 inverse(const Mat3& a) {
   const double det = a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
                      a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
@@ -29,7 +37,7 @@ Mat3 inverse(const Mat3& a) {
 }
 }  // namespace
 
-ParticleBatch::ParticleBatch(Model model, std::size_t n) : model_(model), n_(n), np_(padTo(std::max<std::size_t>(n, 1), kLanes)) {
+ParticleBatch::ParticleBatch(Model model, std::size_t n) : model_(model), n_(n), np_(columnStride(n, kLanes)) {
   state_.assign(col::kCount * np_, 0.0);
   params_.assign(par::kCount * np_, 0.0);
   // Padding and unused lanes hold a harmless fragment so vector loops compute finite values.
@@ -135,6 +143,19 @@ void ParticleBatch::finish(std::size_t i, Status s) {
   status_[i] = s;
   events_[i].t = t_[i];
   events_[i].state = get(i);
+}
+
+void ParticleBatch::moveLane(std::size_t from, std::size_t to) {
+  if (from == to) return;
+  ICETRAJ_CHECK(from < n_ && to < n_, "lane out of range");
+  for (int c = 0; c < col::kCount; ++c) state_[std::size_t(c) * np_ + to] = state_[std::size_t(c) * np_ + from];
+  for (int c = 0; c < par::kCount; ++c) params_[std::size_t(c) * np_ + to] = params_[std::size_t(c) * np_ + from];
+  t_[to] = t_[from];
+  cell_[to] = cell_[from];
+  status_[to] = status_[from];
+  events_[to] = events_[from];
+  last_switch_[to] = last_switch_[from];
+  side_[to] = side_[from];
 }
 
 std::size_t ParticleBatch::activeCount() const {

@@ -93,6 +93,9 @@ class ParticleBatch {
   FragmentState get(std::size_t i) const;
   /// Ends lane i now with the given status (for drivers; the integrator ends lanes itself).
   void finish(std::size_t i, Status s);
+  /// Moves lane `from` (state, parameters, status, history) to lane `to`, e.g. to keep the
+  /// active lanes at the front of the batch: the integrator only steps up to the last active one.
+  void moveLane(std::size_t from, std::size_t to);
 
   std::size_t activeCount() const;
 

@@ -10,6 +10,8 @@
 // the integrator can hold it fixed over a step and locate the switch (discontinuity locking).
 #include <cmath>
 
+#include "kernel/detail/force_inline.hpp"
+
 namespace icetraj::kernel::flat_plate {
 
 inline constexpr double kTan35 = 0.70020753820970977;  // tan(35 deg): the low/high switch
@@ -29,14 +31,14 @@ enum Piece : int {
 };
 
 /// Which piece (s, c) = (sin alpha, cos alpha) lies in.
-inline int pieceOf(double s, double c) {
+ICETRAJ_INLINE int pieceOf(double s, double c) {
   const bool low = std::fabs(s) <= kTan35 * std::fabs(c);
   return low ? kLow : (s * c >= 0.0 ? kHighA : kHighB);
 }
 
 /// Signed distance-like switching function of piece p at (s, c): negative inside p, zero on its
 /// boundary, continuous across it. Used to locate the switch inside a step.
-inline double exitFunction(int p, double s, double c) {
+ICETRAJ_INLINE double exitFunction(int p, double s, double c) {
   // In the low piece: |tan a| - tan 35, written without the division.
   if (p == kLow) return std::fabs(s) - kTan35 * std::fabs(c);
   // High pieces: their boundaries are 35 deg (shared with kLow) and 90 deg (between A and B).
@@ -51,7 +53,7 @@ inline double exitFunction(int p, double s, double c) {
 
 /// CL, CD, Cm of piece p at (s, c), before the lift and drag factors.
 /// The formulas of a piece stay smooth a little beyond it, which locking needs.
-inline void coefficients(int p, double s, double c, double& cl, double& cd, double& cm) {
+ICETRAJ_INLINE void coefficients(int p, double s, double c, double& cl, double& cd, double& cm) {
   // Low piece: evaluate on a_w = alpha wrapped into (-90, 90]: cos(a_w) >= 0.
   const double sw = c >= 0.0 ? s : -s;
   const double cw = std::fabs(c);
@@ -78,7 +80,7 @@ inline void coefficients(int p, double s, double c, double& cl, double& cd, doub
 struct Coefficients {
   double cl, cd, cm, cn;
 };
-inline Coefficients at(double alpha) {
+ICETRAJ_INLINE Coefficients at(double alpha) {
   const double s = std::sin(alpha), c = std::cos(alpha);
   Coefficients k{};
   coefficients(pieceOf(s, c), s, c, k.cl, k.cd, k.cm);
@@ -92,10 +94,10 @@ inline Coefficients at(double alpha) {
 // F = q S (-CA u_p - sign(v_n) CN n), M = q S c Cm (-sign(v_n)) (u_p x n), q = rho |v|^2 / 2.
 
 /// Piece of the six-component plate: 0 below 35 deg, 1 above.
-inline int piece6(double vn_abs, double vp_abs) { return vn_abs <= kTan35 * vp_abs ? 0 : 1; }
+ICETRAJ_INLINE int piece6(double vn_abs, double vp_abs) { return vn_abs <= kTan35 * vp_abs ? 0 : 1; }
 
 /// Switching function of piece p: negative inside.
-inline double exitFunction6(int p, double vn_abs, double vp_abs) {
+ICETRAJ_INLINE double exitFunction6(int p, double vn_abs, double vp_abs) {
   const double g = vn_abs - kTan35 * vp_abs;
   return p == 0 ? g : -g;
 }
@@ -107,18 +109,21 @@ inline double exitFunction6(int p, double vn_abs, double vp_abs) {
  * @param cmv M / (q S c), body axes
  * Also returns the 2D-equivalent CL, CD, Cm (signed as the 3-DOF model would see them).
  */
-inline void coefficients6(int p, const double v[3], double cf[3], double cmv[3], double& cl, double& cd,
+ICETRAJ_INLINE void coefficients6(int p, const double v[3], double cf[3], double cmv[3], double& cl, double& cd,
                           double& cm, double lift_factor = 1.0, double drag_factor = 1.0) {
   const double vn = v[2];
   const double vn_abs = std::fabs(vn);
   const double vp2 = v[0] * v[0] + v[1] * v[1];
+  const double v2 = vp2 + vn * vn;
+  // Two square roots and two divisions: the divide unit is the limit here (PERFORMANCE.md).
   const double vp_abs = std::sqrt(vp2);
-  const double vmag = std::sqrt(vp2 + vn * vn);
+  const double vmag = std::sqrt(v2);
   const double inv_v = vmag > 0.0 ? 1.0 / vmag : 0.0;
+  const double inv_vp = vp_abs > 0.0 ? 1.0 / vp_abs : 0.0;
   const double sa = vn_abs * inv_v;                   // sin(alpha)
   const double ca = vmag > 0.0 ? vp_abs * inv_v : 1.0;  // cos(alpha)
   const bool low = p == 0;
-  const double cl_low = kClLow * sa / (ca > 1e-300 ? ca : 1e-300);
+  const double cl_low = kClLow * vn_abs * inv_vp;  // 1.31 tan(alpha); the low piece has |v_p| > 0
   const double cl_v = low ? cl_low : kClHigh * ca;
   const double cd_v = low ? kCdLow0 + kCdLow2 * cl_low * cl_low : kCdHigh * sa;
   // Cm keeps its nominal value; the lift and drag factors scale CL and CD in the forces.
@@ -127,7 +132,6 @@ inline void coefficients6(int p, const double v[3], double cf[3], double cmv[3],
   const double cn = cdf * sa + clf * ca;  // eq 3.60
   // CA u_p = (CA / |v_p|) v_p. High piece: CA = (1.4625 df - 1.17 lf) sin cos, so CA / |v_p| =
   // (...) sin / |v| stays finite broadside. Low piece: |v_p| >= cos(35 deg) |v|.
-  const double inv_vp = vp_abs > 0.0 ? 1.0 / vp_abs : 0.0;
   const double ca_over_vp =
       low ? (cdf * ca - clf * sa) * inv_vp : (drag_factor * kCdHigh - lift_factor * kClHigh) * sa * inv_v;
   const double sgn = vn >= 0.0 ? 1.0 : -1.0;

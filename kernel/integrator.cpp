@@ -320,9 +320,10 @@ inline void stageLoop(const Ctx& C, std::size_t i0, std::size_t i1, std::size_t 
   constexpr int D = Rhs::kDim;
   const double h = C.h;
   const double* __restrict in = S == 0 ? y0 : ys;
-#pragma omp simd
+#pragma GCC ivdep
   for (std::size_t i = i0; i < i1; ++i) {
     double s[D], k[D];
+#pragma GCC unroll 16
     for (int c = 0; c < D; ++c) s[c] = in[std::size_t(c) * np + i];
     double wx, wy, wz, rho;
     if constexpr (kUniform) {
@@ -344,6 +345,7 @@ inline void stageLoop(const Ctx& C, std::size_t i0, std::size_t i1, std::size_t 
     } else if constexpr (Rhs::kPieces) {
       switched[i] = pa != lock ? 1.0 : switched[i];
     }
+#pragma GCC unroll 16
     for (int c = 0; c < D; ++c) {
       const std::size_t j = std::size_t(c) * np + i;
       const double base = y0[j];
@@ -404,7 +406,15 @@ struct Integrator::Impl {
     double* acc = b.acc_.data();
     const double* prm = b.params_.data();
     double* act = b.active_.data();
-    for (std::size_t i = 0; i < np; ++i) {
+    // Only the prefix up to the last active lane is stepped (drivers keep active lanes in front).
+    std::size_t hi = 0;
+    for (std::size_t i = n; i-- > 0;)
+      if (b.status_[i] == Status::Active) {
+        hi = i + 1;
+        break;
+      }
+    hi = (hi + ParticleBatch::kLanes - 1) / ParticleBatch::kLanes * ParticleBatch::kLanes;
+    for (std::size_t i = 0; i < hi; ++i) {
       const bool a = i < n && b.status_[i] == Status::Active;
       act[i] = a ? 1.0 : 0.0;
       b.active8_[i] = a;
@@ -417,10 +427,10 @@ struct Integrator::Impl {
         // side_ is the sign of n.(x - p) at release; a crossing makes it change sign.
       }
     }
-    std::memcpy(y0, y, sizeof(double) * D * np);
-    if (!kUniform) std::copy(b.cell_.begin(), b.cell_.end(), b.cell_stage_.begin());
-    for (std::size_t t0 = 0; t0 < np; t0 += kTile) {
-      const std::size_t t1 = std::min(np, t0 + kTile);
+    for (int c = 0; c < D; ++c) std::memcpy(y0 + std::size_t(c) * np, y + std::size_t(c) * np, sizeof(double) * hi);
+    if (!kUniform) std::copy(b.cell_.begin(), b.cell_.begin() + hi, b.cell_stage_.begin());
+    for (std::size_t t0 = 0; t0 < hi; t0 += kTile) {
+      const std::size_t t1 = std::min(hi, t0 + kTile);
       if (!kUniform) sampleTile<Rhs, kUniform>(C, b, t0, t1, y0);
       stageLoop<Rhs, kUniform, 0>(C, t0, t1, np, y, y0, ys, acc, prm, b.air_.data(), b.rho_.data(), act,
                                   b.piece0_.data(), b.switched_.data());
@@ -436,13 +446,13 @@ struct Integrator::Impl {
     }
     if (!kUniform) {
       // The first stage's cell is the hint for the next step's walk (the mesh issue uses it).
-      for (std::size_t i = 0; i < np; ++i)
+      for (std::size_t i = 0; i < hi; ++i)
         if (act[i] != 0.0) b.cell_[i] = b.cell_stage_[i];
     }
     ++b.steps_;
     // Cheap vectorisable screening; the rare lanes that need more go to attend().
     double* t = b.t_.data();
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < std::min(n, hi); ++i) {
       if (act[i] == 0.0) continue;
       t[i] += C.h;
       bool need = t[i] >= C.t_max - 1e-9 * C.h || b.switched_[i] != 0.0 || b.stage_flag_[i] != kFlowOk;

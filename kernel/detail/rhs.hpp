@@ -1,10 +1,12 @@
 #pragma once
 // Right-hand sides of the 3-, 4- and 6-DOF equations of motion, one lane at a time.
-// Each is a struct with static inline functions so that the integrator's `omp simd` lane loop
+// Each is a struct with ICETRAJ_INLINE static functions so that the integrator's `omp simd` lane loop
 // inlines them and vectorises (no virtual call, no switch on model type per lane). Every eval()
 // takes `lock`: the aerodynamic piece to use (-1: the one the state lies in) and returns the
 // piece the state lies in, for discontinuity locking (PHYSICS.md: the plate curves jump).
 #include <cmath>
+
+#include "kernel/detail/force_inline.hpp"
 
 #include "kernel/aero_table.hpp"
 #include "kernel/aero_table6.hpp"
@@ -29,7 +31,7 @@ struct LaneParams {
   double inv_m, ixx, iyy, izz, ixy, iyz, ixz, jxx, jyy, jzz, jxy, jyz, jxz, area, chord, dx, dy, dz, lf, df;
 };
 
-inline LaneParams loadParams(const double* prm, std::size_t np, std::size_t i) {
+ICETRAJ_INLINE LaneParams loadParams(const double* prm, std::size_t np, std::size_t i) {
   auto p = [&](int c) { return prm[std::size_t(c) * np + i]; };
   return {p(par::kInvMass), p(par::kIxx), p(par::kIyy), p(par::kIzz), p(par::kIxy), p(par::kIyz), p(par::kIxz),
           p(par::kJxx),    p(par::kJyy), p(par::kJzz), p(par::kJxy), p(par::kJyz), p(par::kJxz), p(par::kArea),
@@ -41,7 +43,7 @@ inline LaneParams loadParams(const double* prm, std::size_t np, std::size_t i) {
 struct Aero34FlatPlate {
   static constexpr bool kPieces = true;
   static constexpr bool kLiftDrag = true;
-  static inline double coeffs(const RhsContext& cx, double sa, double ca, double lock, double& cl, double& cd,
+  ICETRAJ_INLINE static double coeffs(const RhsContext& cx, double sa, double ca, double lock, double& cl, double& cd,
                               double& cm, double& csf) {
     const int pa = flat_plate::pieceOf(sa, ca);
     const int p = lock < 0 ? pa : static_cast<int>(lock);
@@ -49,7 +51,7 @@ struct Aero34FlatPlate {
     csf = cx.cd0;
     return static_cast<double>(pa);
   }
-  static inline double exitValue(double piece, double sa, double ca) {
+  ICETRAJ_INLINE static double exitValue(double piece, double sa, double ca) {
     return flat_plate::exitFunction(static_cast<int>(piece), sa, ca);
   }
 };
@@ -57,7 +59,7 @@ struct Aero34FlatPlate {
 struct Aero34Table {
   static constexpr bool kPieces = false;
   static constexpr bool kLiftDrag = true;
-  static inline double coeffs(const RhsContext& cx, double sa, double ca, double, double& cl, double& cd,
+  ICETRAJ_INLINE static double coeffs(const RhsContext& cx, double sa, double ca, double, double& cl, double& cd,
                               double& cm, double& csf) {
     const AeroCoeffs1 k = cx.table->eval(std::atan2(sa, ca));
     cl = k.cl;
@@ -66,21 +68,21 @@ struct Aero34Table {
     csf = k.csf;
     return 0.0;
   }
-  static inline double exitValue(double, double, double) { return -1.0; }
+  ICETRAJ_INLINE static double exitValue(double, double, double) { return -1.0; }
 };
 
 struct Aero34Sphere {  // drag along the full relative velocity, no lift, no moment
   static constexpr bool kPieces = false;
   static constexpr bool kLiftDrag = false;
   static constexpr bool kDrag = true;
-  static inline double exitValue(double, double, double) { return -1.0; }
+  ICETRAJ_INLINE static double exitValue(double, double, double) { return -1.0; }
 };
 
 struct Aero34None {
   static constexpr bool kPieces = false;
   static constexpr bool kLiftDrag = false;
   static constexpr bool kDrag = false;
-  static inline double exitValue(double, double, double) { return -1.0; }
+  ICETRAJ_INLINE static double exitValue(double, double, double) { return -1.0; }
 };
 
 /// 3-DOF (eqs 3.29-3.35) and 4-DOF (eqs 3.36-3.39) with aerodynamics A.
@@ -91,7 +93,7 @@ struct Rhs34 {
   static constexpr bool kPieces = A::kPieces;
 
   /// sin and cos of alpha = delta - gamma (eq 3.35), gamma = atan2(Vy, Vx) (eq 3.34, four-quadrant).
-  static inline void angleOfAttack(const double* s, double wx, double wy, double& sa, double& ca, double& vp,
+  ICETRAJ_INLINE static void angleOfAttack(const double* s, double wx, double wy, double& sa, double& ca, double& vp,
                                    double& vx, double& vy) {
     vx = s[col::kU] - wx;  // eq 3.33: V = V_ice - W
     vy = s[col::kV] - wy;
@@ -106,7 +108,7 @@ struct Rhs34 {
     ca = cd * cg + sd * sg;
   }
 
-  static inline double eval(const RhsContext& cx, const double* s, double wx, double wy, double wz, double rho,
+  ICETRAJ_INLINE static double eval(const RhsContext& cx, const double* s, double wx, double wy, double wz, double rho,
                             const LaneParams& p, double lock, double* k) {
     double sa, ca, vp, vx, vy;
     angleOfAttack(s, wx, wy, sa, ca, vp, vx, vy);
@@ -141,12 +143,12 @@ struct Rhs34 {
     return piece;
   }
 
-  static inline double exitValue(const double* s, double wx, double wy, double, double piece) {
+  ICETRAJ_INLINE static double exitValue(const double* s, double wx, double wy, double, double piece) {
     double sa, ca, vp, vx, vy;
     angleOfAttack(s, wx, wy, sa, ca, vp, vx, vy);
     return A::exitValue(piece, sa, ca);
   }
-  static inline double pieceAt(const double* s, double wx, double wy, double) {
+  ICETRAJ_INLINE static double pieceAt(const double* s, double wx, double wy, double) {
     double sa, ca, vp, vx, vy;
     angleOfAttack(s, wx, wy, sa, ca, vp, vx, vy);
     return static_cast<double>(flat_plate::pieceOf(sa, ca));
@@ -158,7 +160,7 @@ struct Rhs34 {
 struct Aero6FlatPlate {
   static constexpr bool kPieces = true;
   static constexpr bool kAero = true;
-  static inline double coeffs(const RhsContext&, const double* vb, double lock, double lf, double df, double* cf,
+  ICETRAJ_INLINE static double coeffs(const RhsContext&, const double* vb, double lock, double lf, double df, double* cf,
                               double* cm) {
     const double vp = std::sqrt(vb[0] * vb[0] + vb[1] * vb[1]);
     const int pa = flat_plate::piece6(std::fabs(vb[2]), vp);
@@ -167,10 +169,10 @@ struct Aero6FlatPlate {
     flat_plate::coefficients6(p, vb, cf, cm, cl, cd, cmm, lf, df);
     return static_cast<double>(pa);
   }
-  static inline double exitValue(double piece, const double* vb) {
+  ICETRAJ_INLINE static double exitValue(double piece, const double* vb) {
     return flat_plate::exitFunction6(static_cast<int>(piece), std::fabs(vb[2]), std::sqrt(vb[0] * vb[0] + vb[1] * vb[1]));
   }
-  static inline double pieceAt(const double* vb) {
+  ICETRAJ_INLINE static double pieceAt(const double* vb) {
     return flat_plate::piece6(std::fabs(vb[2]), std::sqrt(vb[0] * vb[0] + vb[1] * vb[1]));
   }
 };
@@ -178,21 +180,21 @@ struct Aero6FlatPlate {
 struct Aero6Table {
   static constexpr bool kPieces = false;
   static constexpr bool kAero = true;
-  static inline double coeffs(const RhsContext& cx, const double* vb, double, double, double df, double* cf,
+  ICETRAJ_INLINE static double coeffs(const RhsContext& cx, const double* vb, double, double, double df, double* cf,
                               double* cm) {
     // A table has no CL/CD split: the drag factor scales the whole force.
     cx.table6->bodyCoefficients(vb, cf, cm);
     for (int j = 0; j < 3; ++j) cf[j] *= df;
     return 0.0;
   }
-  static inline double exitValue(double, const double*) { return -1.0; }
-  static inline double pieceAt(const double*) { return 0.0; }
+  ICETRAJ_INLINE static double exitValue(double, const double*) { return -1.0; }
+  ICETRAJ_INLINE static double pieceAt(const double*) { return 0.0; }
 };
 
 struct Aero6Sphere {
   static constexpr bool kPieces = false;
   static constexpr bool kAero = true;
-  static inline double coeffs(const RhsContext& cx, const double* vb, double, double, double df, double* cf,
+  ICETRAJ_INLINE static double coeffs(const RhsContext& cx, const double* vb, double, double, double df, double* cf,
                               double* cm) {
     const double v = std::sqrt(vb[0] * vb[0] + vb[1] * vb[1] + vb[2] * vb[2]);
     const double inv = v > 0.0 ? 1.0 / v : 0.0;
@@ -202,19 +204,19 @@ struct Aero6Sphere {
     }
     return 0.0;
   }
-  static inline double exitValue(double, const double*) { return -1.0; }
-  static inline double pieceAt(const double*) { return 0.0; }
+  ICETRAJ_INLINE static double exitValue(double, const double*) { return -1.0; }
+  ICETRAJ_INLINE static double pieceAt(const double*) { return 0.0; }
 };
 
 struct Aero6None {
   static constexpr bool kPieces = false;
   static constexpr bool kAero = false;
-  static inline double coeffs(const RhsContext&, const double*, double, double, double, double* cf, double* cm) {
+  ICETRAJ_INLINE static double coeffs(const RhsContext&, const double*, double, double, double, double* cf, double* cm) {
     for (int j = 0; j < 3; ++j) cf[j] = cm[j] = 0.0;
     return 0.0;
   }
-  static inline double exitValue(double, const double*) { return -1.0; }
-  static inline double pieceAt(const double*) { return 0.0; }
+  ICETRAJ_INLINE static double exitValue(double, const double*) { return -1.0; }
+  ICETRAJ_INLINE static double pieceAt(const double*) { return 0.0; }
 };
 
 /// 6-DOF (eqs 3.40-3.45). State: x y z u v w q1 q2 q3 q4 P Q R.
@@ -224,7 +226,7 @@ struct Rhs6 {
   static constexpr bool kPieces = A::kPieces;
 
   /// Relative velocity in body axes, v_b = M^T (V_ice - W), M of eq B12.
-  static inline void bodyVelocity(const double* s, double wx, double wy, double wz, double* vb) {
+  ICETRAJ_INLINE static void bodyVelocity(const double* s, double wx, double wy, double wz, double* vb) {
     const double a = s[col::kQ1], b = s[col::kQ2], c = s[col::kQ3], d = s[col::kQ4];
     const double vx = s[col::kU] - wx, vy = s[col::kV] - wy, vz = s[col::kW] - wz;
     const double m00 = a * a + b * b - c * c - d * d, m01 = 2 * (b * c - a * d), m02 = 2 * (a * c + b * d);
@@ -235,7 +237,7 @@ struct Rhs6 {
     vb[2] = m02 * vx + m12 * vy + m22 * vz;
   }
 
-  static inline double eval(const RhsContext& cx, const double* s, double wx, double wy, double wz, double rho,
+  ICETRAJ_INLINE static double eval(const RhsContext& cx, const double* s, double wx, double wy, double wz, double rho,
                             const LaneParams& p, double lock, double* k) {
     const double a = s[col::kQ1], b = s[col::kQ2], c = s[col::kQ3], d = s[col::kQ4];
     const double P = s[col::kP], Q = s[col::kQ], R = s[col::kR];
@@ -286,12 +288,12 @@ struct Rhs6 {
     return piece;
   }
 
-  static inline double exitValue(const double* s, double wx, double wy, double wz, double piece) {
+  ICETRAJ_INLINE static double exitValue(const double* s, double wx, double wy, double wz, double piece) {
     double vb[3];
     bodyVelocity(s, wx, wy, wz, vb);
     return A::exitValue(piece, vb);
   }
-  static inline double pieceAt(const double* s, double wx, double wy, double wz) {
+  ICETRAJ_INLINE static double pieceAt(const double* s, double wx, double wy, double wz) {
     double vb[3];
     bodyVelocity(s, wx, wy, wz, vb);
     return A::pieceAt(vb);

@@ -6,22 +6,22 @@
 // minimax polynomials; about 1 ulp for |x| < 1e9, which covers any orientation angle a
 // trajectory reaches. Pure arithmetic, no branches, no table.
 #include <cmath>
-#include <cstdint>
+
+#include "kernel/detail/force_inline.hpp"
 
 namespace icetraj::kernel::detail {
 
-inline void sincosSimd(double x, double& s, double& c) {
+ICETRAJ_INLINE void sincosSimd(double x, double& s, double& c) {
   constexpr double kFourOverPi = 1.27323954473516268615;
   constexpr double kDP1 = 7.85398125648498535156E-1;
   constexpr double kDP2 = 3.77489470793079817668E-8;
   constexpr double kDP3 = 2.69515142907905952645E-15;
   const double ax = std::fabs(x);
+  // Octant arithmetic in doubles: AVX2 has no double -> int64 vector conversion, and an int
+  // conversion would keep the whole loop scalar.
   double y = std::floor(ax * kFourOverPi);
-  std::int64_t j = static_cast<std::int64_t>(y);
-  const std::int64_t odd = j & 1;  // round the octant up to even
-  j += odd;
-  y += static_cast<double>(odd);
-  j &= 7;
+  y += y - 2.0 * std::floor(0.5 * y);           // round the octant up to even
+  const double j = y - 8.0 * std::floor(0.125 * y);  // 0, 2, 4 or 6
   const double z = ((ax - y * kDP1) - y * kDP2) - y * kDP3;
   const double zz = z * z;
   const double ps =
@@ -43,11 +43,11 @@ inline void sincosSimd(double x, double& s, double& c) {
                zz +
            4.16666666666665929218E-2);
   // Octant j in {0, 2, 4, 6}: (sin, cos) = (ps, pc), (pc, -ps), (-ps, -pc), (-pc, ps).
-  const bool swap = (j & 2) != 0;
+  const bool swap = j == 2.0 || j == 6.0;
   const double s0 = swap ? pc : ps;
   const double c0 = swap ? ps : pc;
-  const double ssign = (j & 4) ? -1.0 : 1.0;
-  const double csign = ((j + 2) & 4) ? -1.0 : 1.0;
+  const double ssign = j >= 4.0 ? -1.0 : 1.0;
+  const double csign = j == 2.0 || j == 4.0 ? -1.0 : 1.0;
   s = (x < 0.0 ? -ssign : ssign) * s0;
   c = csign * c0;
 }
