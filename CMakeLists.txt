@@ -34,6 +34,12 @@ if(ICETRAJ_NATIVE_ARCH)
   if(ICETRAJ_HAS_NATIVE)
     target_compile_options(icetraj_opt INTERFACE -march=native -mprefer-vector-width=512)
   endif()
+  # AMD tunings split unaligned 256-bit loads and stores in two; our columns are contiguous and
+  # mostly aligned, so whole-vector accesses are faster.
+  check_cxx_compiler_flag("-mno-avx256-split-unaligned-load -mno-avx256-split-unaligned-store" ICETRAJ_HAS_NOSPLIT)
+  if(ICETRAJ_HAS_NOSPLIT)
+    target_compile_options(icetraj_opt INTERFACE -mno-avx256-split-unaligned-load -mno-avx256-split-unaligned-store)
+  endif()
 endif()
 
 add_subdirectory(kernel)

@@ -39,7 +39,7 @@ monte_carlo:
   vary:
     fragment.length:     {uniform: [0.2 ft, 0.5 ft]}
     fragment.thickness:  {uniform: [0.08 ft, 0.16 ft]}
-    release.orientation: {uniform: [0 deg, 90 deg]}
+    release.orientation: {uniform: [0 deg, 90 deg]}   # air along -x: delta is the initial AOA
     aero.lift_factor:    {uniform: [0.9, 1.1]}
     aero.drag_factor:    {uniform: [0.9, 1.1]}
   damping_scaling: {reference_length: 0.428 ft, exponent: 2}

@@ -3,6 +3,11 @@
 # (L0 = 0.428 ft). The engine inlet (2.5 ft diameter, centre 3.5 ft above the leading edge, 15 ft
 # downstream) is the target: in 2D it is the segment y in [2.25, 4.75] ft of the stop plane.
 # Aerodynamics: the empirical square-plate curves (eqs 3.58-3.63), CL and CD varied +-10%.
+# Initial orientation: Table 3 varies it over 0-90 deg, and the thesis' Monte Carlo script names
+# that angle the "Initial AOA" (appendix C); section 6.1.3.2.2 finds small initial angles of
+# attack give the largest upward displacements. In our frame (delta from +x toward +y, air along
+# +x) a nose-up angle of attack a into the oncoming air is delta = 180 deg - a (the nominal
+# 145.63 deg of section 6.1.1 is a = 34.37 deg), so Table 3's range is delta in [90, 180] deg.
 schema: 1
 name: Square plate Monte Carlo, 2D uniform flow, damped (thesis 6.1.3.1, Table 3)
 units: us
@@ -40,7 +45,7 @@ monte_carlo:
   vary:
     fragment.length:     {uniform: [0.2 ft, 0.5 ft]}
     fragment.thickness:  {uniform: [0.08 ft, 0.16 ft]}
-    release.orientation: {uniform: [0 deg, 90 deg]}
+    release.orientation: {uniform: [90 deg, 180 deg]}   # Table 3: initial AOA 0-90 deg
     aero.lift_factor:    {uniform: [0.9, 1.1]}
     aero.drag_factor:    {uniform: [0.9, 1.1]}
   damping_scaling: {reference_length: 0.428 ft, exponent: 2}

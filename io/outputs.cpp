@@ -1,5 +1,6 @@
 #include "io/outputs.hpp"
 
+#include <charconv>
 #include <unistd.h>
 
 #include <algorithm>
@@ -122,9 +123,12 @@ kernel::Status parseStatus(const std::string& s, const fs::path& path, std::int6
 }  // namespace
 
 std::string formatDouble(double v) {
+  // Shortest text that reads back to the same double (std::to_chars): exact round trip like
+  // %.17g, deterministic, and about 10x faster, which matters for full trajectories.
+  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
   char buf[40];
-  const int n = std::snprintf(buf, sizeof buf, "%.17g", v);
-  return std::string(buf, static_cast<std::size_t>(n));
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 
 std::string csvField(std::string_view s) {

@@ -69,7 +69,7 @@ struct LaneEvent {
  */
 class ParticleBatch {
  public:
-  static constexpr std::size_t kLanes = 16;
+  static constexpr std::size_t kLanes = 8;  // two AVX2 or one AVX-512 vector of doubles
 
   ParticleBatch(Model model, std::size_t n);
 

@@ -19,6 +19,8 @@ namespace {
 // Lanes are stepped in tiles so that a tile's state, workspace and parameters stay in L1/L2
 // whatever the batch size; one flowfield call per tile per stage.
 constexpr std::size_t kTile = 128;
+// Switches closer together than this many steps are treated as chattering (see stepImpl).
+constexpr std::int64_t kChatterSteps = 4;
 
 struct Ctx {
   RhsContext rhs;
@@ -233,14 +235,9 @@ void attend(const Ctx& C, ParticleBatch& b, std::size_t i, double* y, const doub
   loadLane<Rhs>(y, np, i, s1);
   const LaneParams p = detail::loadParams(prm, np, i);
   if constexpr (Rhs::kPieces) {
-    if (switched[i] != 0.0 && C.locate) {
-      // A lane that switched in the previous step too is chattering about an attracting jump
-      // (the broadside Cm step at 90 deg): the locked step is kept, which is the first-order
-      // sliding approximation; locating every crossing there would buy nothing.
-      if (last_switch[i] != static_cast<double>(step_no - 1)) {
-        relocateSwitch<Rhs>(C, s0, s1, piece0[i], p, s1, cell + i);
-        storeLane<Rhs>(y, np, i, s1);
-      }
+    if (switched[i] != 0.0 && C.locate) {  // (chattering lanes were cleared by the caller)
+      relocateSwitch<Rhs>(C, s0, s1, piece0[i], p, s1, cell + i);
+      storeLane<Rhs>(y, np, i, s1);
       last_switch[i] = static_cast<double>(step_no);
     }
   }
@@ -316,7 +313,7 @@ template <class Rhs, bool kUniform, int S>
 inline void stageLoop(const Ctx& C, std::size_t i0, std::size_t i1, std::size_t np, double* __restrict y,
                       const double* __restrict y0, double* __restrict ys, double* __restrict acc,
                       const double* __restrict prm, const double* __restrict air, const double* __restrict rhoa,
-                      const double* __restrict act, double* __restrict piece0, double* __restrict switched) {
+                      double* __restrict piece0, double* __restrict switched) {
   constexpr int D = Rhs::kDim;
   const double h = C.h;
   const double* __restrict in = S == 0 ? y0 : ys;
@@ -359,8 +356,9 @@ inline void stageLoop(const Ctx& C, std::size_t i0, std::size_t i1, std::size_t 
         acc[j] += (h / 3) * k[c];
         ys[j] = base + h * k[c];
       } else {
-        const double ynew = acc[j] + (h / 6) * k[c];
-        y[j] = act[i] != 0.0 ? ynew : y[j];
+        // Unconditional: a masked store is slow (vmaskmovpd); inactive lanes are restored
+        // from y0 after the stage loops.
+        y[j] = acc[j] + (h / 6) * k[c];
       }
     }
   }
@@ -432,18 +430,21 @@ struct Integrator::Impl {
     for (std::size_t t0 = 0; t0 < hi; t0 += kTile) {
       const std::size_t t1 = std::min(hi, t0 + kTile);
       if (!kUniform) sampleTile<Rhs, kUniform>(C, b, t0, t1, y0);
-      stageLoop<Rhs, kUniform, 0>(C, t0, t1, np, y, y0, ys, acc, prm, b.air_.data(), b.rho_.data(), act,
+      stageLoop<Rhs, kUniform, 0>(C, t0, t1, np, y, y0, ys, acc, prm, b.air_.data(), b.rho_.data(),
                                   b.piece0_.data(), b.switched_.data());
       if (!kUniform) sampleTile<Rhs, kUniform>(C, b, t0, t1, ys);
-      stageLoop<Rhs, kUniform, 1>(C, t0, t1, np, y, y0, ys, acc, prm, b.air_.data(), b.rho_.data(), act,
+      stageLoop<Rhs, kUniform, 1>(C, t0, t1, np, y, y0, ys, acc, prm, b.air_.data(), b.rho_.data(),
                                   b.piece0_.data(), b.switched_.data());
       if (!kUniform) sampleTile<Rhs, kUniform>(C, b, t0, t1, ys);
-      stageLoop<Rhs, kUniform, 2>(C, t0, t1, np, y, y0, ys, acc, prm, b.air_.data(), b.rho_.data(), act,
+      stageLoop<Rhs, kUniform, 2>(C, t0, t1, np, y, y0, ys, acc, prm, b.air_.data(), b.rho_.data(),
                                   b.piece0_.data(), b.switched_.data());
       if (!kUniform) sampleTile<Rhs, kUniform>(C, b, t0, t1, ys);
-      stageLoop<Rhs, kUniform, 3>(C, t0, t1, np, y, y0, ys, acc, prm, b.air_.data(), b.rho_.data(), act,
+      stageLoop<Rhs, kUniform, 3>(C, t0, t1, np, y, y0, ys, acc, prm, b.air_.data(), b.rho_.data(),
                                   b.piece0_.data(), b.switched_.data());
     }
+    for (std::size_t i = 0; i < hi; ++i)
+      if (act[i] == 0.0)
+        for (int c = 0; c < D; ++c) y[std::size_t(c) * np + i] = y0[std::size_t(c) * np + i];
     if (!kUniform) {
       // The first stage's cell is the hint for the next step's walk (the mesh issue uses it).
       for (std::size_t i = 0; i < hi; ++i)
@@ -455,6 +456,17 @@ struct Integrator::Impl {
     for (std::size_t i = 0; i < std::min(n, hi); ++i) {
       if (act[i] == 0.0) continue;
       t[i] += C.h;
+      if constexpr (Rhs::kPieces) {
+        // A lane that switched within the last few steps too is chattering about an attracting
+        // jump (the broadside Cm step at 90 deg, thesis 6.1.1.2): keep the locked step, the
+        // first-order sliding approximation; locating every crossing there would buy nothing
+        // and cost a lot. A tumbling plate needs more than kChatterSteps to cross a piece.
+        if (b.switched_[i] != 0.0 &&
+            (!C.locate || b.last_switch_[i] >= static_cast<double>(b.steps_ - 1 - kChatterSteps))) {
+          b.switched_[i] = 0.0;
+          b.last_switch_[i] = static_cast<double>(b.steps_ - 1);
+        }
+      }
       bool need = t[i] >= C.t_max - 1e-9 * C.h || b.switched_[i] != 0.0 || b.stage_flag_[i] != kFlowOk;
       double sum = 0;
       for (int c = 0; c < D; ++c) sum += y[std::size_t(c) * np + i];
