@@ -153,6 +153,8 @@ void CampaignSetup::fragmentOf(const Case& c, FragmentState& s, FragmentParams& 
   }
   p.lift_factor = c.aero.lift_factor;
   p.drag_factor = c.aero.drag_factor;
+  // Per sample, so that Monte Carlo may vary the atmosphere too.
+  p.air_density = c.density ? *c.density : kernel::isaAtmosphere(c.pressure_altitude, c.temperature).density;
   s = FragmentState{};
   s.position = c.release.position;
   s.velocity = c.release.velocity;

@@ -114,6 +114,8 @@ void ParticleBatch::set(std::size_t i, const FragmentState& s, const FragmentPar
   pr(par::kDampZ) = p.damping[2];
   pr(par::kLiftFactor) = p.lift_factor;
   pr(par::kDragFactor) = p.drag_factor;
+  if (!(p.air_density >= 0) || !std::isfinite(p.air_density)) throw InputError("air density must be >= 0");
+  pr(par::kAirDensity) = p.air_density;
   t_[i] = t0;
   cell_[i] = -1;
   status_[i] = Status::Active;

@@ -33,6 +33,7 @@ enum : int {
   kChord,                              // m: c of eq 3.57
   kDampX, kDampY, kDampZ,              // N m s: Cdamp about body x, y, z (3/4-DOF use kDampY)
   kLiftFactor, kDragFactor,            // multipliers on CL and CD
+  kAirDensity,                         // kg/m^3: the atmosphere this lane flies in (0: the integrator's)
   kCount
 };
 }  // namespace par
@@ -53,6 +54,7 @@ struct FragmentParams {
   double area = 1, chord = 1;
   Vec3 damping{0, 0, 0};
   double lift_factor = 1, drag_factor = 1;
+  double air_density = 0;  // kg/m^3 of the atmosphere (per sample in Monte Carlo); 0: IntegratorConfig's
 };
 
 /// Where and how a lane ended (valid once its status is not Active).

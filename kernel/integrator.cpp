@@ -66,7 +66,8 @@ Air airAt(const Ctx& C, const double* s, std::int32_t* cell) {
 template <class Rhs>
 double evalScalar(const Ctx& C, const double* s, const LaneParams& p, double lock, double* k, std::int32_t* cell) {
   const Air a = airAt(C, s, cell);
-  return Rhs::eval(C.rhs, s, a.wx, a.wy, a.wz, a.rho, p, lock, k);
+  const double rho = C.density_field ? a.rho : (p.rho > 0.0 ? p.rho : C.rho);
+  return Rhs::eval(C.rhs, s, a.wx, a.wy, a.wz, rho, p, lock, k);
 }
 
 /// One scalar RK4 step of size h with the aerodynamic piece held at lock.
@@ -323,18 +324,18 @@ inline void stageLoop(const Ctx& C, std::size_t i0, std::size_t i1, std::size_t 
 #pragma GCC unroll 16
     for (int c = 0; c < D; ++c) s[c] = in[std::size_t(c) * np + i];
     double wx, wy, wz, rho;
+    const LaneParams p = detail::loadParams(prm, np, i);
     if constexpr (kUniform) {
       wx = C.w[0];
       wy = C.w[1];
       wz = C.w[2];
-      rho = C.rho;
+      rho = p.rho > 0.0 ? p.rho : C.rho;
     } else {
       wx = air[i];
       wy = air[np + i];
       wz = air[2 * np + i];
       rho = rhoa[i];
     }
-    const LaneParams p = detail::loadParams(prm, np, i);
     const double lock = S == 0 ? -1.0 : piece0[i];
     const double pa = Rhs::eval(C.rhs, s, wx, wy, wz, rho, p, lock, k);
     if constexpr (S == 0) {
@@ -389,7 +390,10 @@ struct Integrator::Impl {
     q.flag = b.flow_flag_.data() + i0;
     C.flow->sample(q);
     for (std::size_t i = i0; i < i1; ++i) {
-      if (!C.density_field) b.rho_[i] = C.rho;
+      if (!C.density_field) {
+        const double lane_rho = b.params_[std::size_t(par::kAirDensity) * np + i];
+        b.rho_[i] = lane_rho > 0.0 ? lane_rho : C.rho;
+      }
       b.stage_flag_[i] = std::max(b.stage_flag_[i], b.flow_flag_[i]);
     }
   }

@@ -28,14 +28,15 @@ struct RhsContext {
 
 /// One lane's parameters, loaded from the parameter columns.
 struct LaneParams {
-  double inv_m, ixx, iyy, izz, ixy, iyz, ixz, jxx, jyy, jzz, jxy, jyz, jxz, area, chord, dx, dy, dz, lf, df;
+  double inv_m, ixx, iyy, izz, ixy, iyz, ixz, jxx, jyy, jzz, jxy, jyz, jxz, area, chord, dx, dy, dz, lf, df, rho;
 };
 
 ICETRAJ_INLINE LaneParams loadParams(const double* prm, std::size_t np, std::size_t i) {
   auto p = [&](int c) { return prm[std::size_t(c) * np + i]; };
   return {p(par::kInvMass), p(par::kIxx), p(par::kIyy), p(par::kIzz), p(par::kIxy), p(par::kIyz), p(par::kIxz),
           p(par::kJxx),    p(par::kJyy), p(par::kJzz), p(par::kJxy), p(par::kJyz), p(par::kJxz), p(par::kArea),
-          p(par::kChord),  p(par::kDampX), p(par::kDampY), p(par::kDampZ), p(par::kLiftFactor), p(par::kDragFactor)};
+          p(par::kChord),  p(par::kDampX), p(par::kDampY), p(par::kDampZ), p(par::kLiftFactor), p(par::kDragFactor),
+          p(par::kAirDensity)};
 }
 
 // ---- Aerodynamics of 3/4-DOF fragments: CL, CD, Cm (and CSF) from (sin alpha, cos alpha) ----

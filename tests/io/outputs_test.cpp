@@ -265,11 +265,11 @@ TEST(SamplesCsv, RowsUseFullPrecisionAndRoundTrip) {
     w.close();
   }
   const std::string text = slurp(dir / "samples.csv");
-  // Line 2 (sample 0): exact bytes.
+  // Line 2 (sample 0): exact bytes, shortest round-trip form (std::to_chars).
   const std::string row0 = text.substr(text.find('\n') + 1, text.find('\n', text.find('\n') + 1) - text.find('\n') - 1);
   EXPECT_EQ(row0,
-            "0,0.10000000000000001,0.33333333333333331,crossed,0.123456789,4.5720000000000001,0,0,33.333333333333336,"
-            "-2.5,0,80.099999999999994,1.0000000000000001e-05,0.56950000000000001,0,");
+            "0,0.1,0.3333333333333333,crossed,0.123456789,4.572,0,0,33.333333333333336,"
+            "-2.5,0,80.1,1e-05,0.5695,0,");
   EXPECT_NE(text.find(",failed,"), std::string::npos);
   EXPECT_NE(text.find("\"flowfield: \"\"outside\"\", mesh line 2\""), std::string::npos);
   const auto back = readSamplesCsv(dir / "samples.csv", {"fragment.length", "release.orientation"}, {"engine_inlet"});
@@ -547,9 +547,9 @@ TEST(TrajectoryCsv, AnglesInDegrees) {
   writeTrajectoryCsv(trajectoryCsvPath(dir, 7), someTrajectory(7, 2), kernel::Model::Dof3);
   const std::string s = slurp(dir / "trajectories" / "sample_7.csv");
   const std::string row1 = s.substr(s.find('\n') + 1, s.find('\n', s.find('\n') + 1) - s.find('\n') - 1);
-  EXPECT_EQ(row1, "0,0,-0,0,3,4,0,45,110,0.5,1.1000000000000001,-0.050000000000000003,90,2");
+  EXPECT_EQ(row1, "0,0,-0,0,3,4,0,45,110,0.5,1.1,-0.05,90,2");
   const std::string six = trajectoryCsv(someTrajectory(0, 1), kernel::Model::Dof6);
-  EXPECT_NE(six.find(",1,0,0,0,0.10000000000000001,0.20000000000000001,0.29999999999999999,180,0,0,-29.999999999999996"),
+  EXPECT_NE(six.find(",1,0,0,0,0.1,0.2,0.3,180,0,0,-29.999999999999996"),
             std::string::npos)
       << six;
 }
