@@ -17,6 +17,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(embree 3 REQUIRED)  # Debian: embree-3.13.5, imported target `embree`
 find_package(CLI11 CONFIG QUIET)
 find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
@@ -43,6 +44,7 @@ if(ICETRAJ_NATIVE_ARCH)
 endif()
 
 add_subdirectory(kernel)
+add_subdirectory(mesh)
 add_subdirectory(io)
 add_subdirectory(tools)
 
