@@ -1,0 +1,548 @@
+// The campaign driver (io/campaign.hpp): determinism over threads and batch sizes, the thesis'
+// section 6.1.1 and 6.2.1.1 behaviour from the shipped cases, Monte Carlo statistics against
+// closed forms, the eq 6.1 damping scaling, and a failing lane that leaves the others alone.
+#include "io/campaign.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "io/case_file.hpp"
+#include "io/sampling.hpp"
+#include "kernel/batch.hpp"
+#include "kernel/flowfield.hpp"
+#include "kernel/integrator.hpp"
+
+namespace ik = icetraj::kernel;
+
+namespace icetraj::io {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kFt = 0.3048;
+
+CampaignOptions memoryOnly(int threads = 1, std::size_t batch = 512) {
+  CampaignOptions o;
+  o.threads = threads;
+  o.batch_size = batch;
+  o.quiet = true;
+  o.write_outputs = false;
+  o.plots = false;
+  return o;
+}
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("icetraj_campaign_test_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  EXPECT_TRUE(in.good()) << p;
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+/// Field-by-field, bitwise (doubles compared with ==) equality of two sample results.
+::testing::AssertionResult sameSample(const SampleResult& a, const SampleResult& b) {
+  auto fail = [&](const char* what) {
+    return ::testing::AssertionFailure() << "sample " << a.sample << " differs in " << what;
+  };
+  if (a.sample != b.sample) return fail("sample");
+  if (a.varied != b.varied) return fail("varied");
+  if (a.status != b.status) return fail("status");
+  if (!(a.t == b.t)) return fail("t");
+  if (a.position != b.position) return fail("position");
+  if (a.velocity != b.velocity) return fail("velocity");
+  if (!(a.speed_rel == b.speed_rel)) return fail("speed_rel");
+  if (!(a.kinetic_energy == b.kinetic_energy)) return fail("kinetic_energy");
+  if (!(a.mass == b.mass)) return fail("mass");
+  if (a.hits != b.hits) return fail("hits");
+  if (a.reason != b.reason) return fail("reason");
+  return ::testing::AssertionSuccess();
+}
+
+// The thesis' 2D square-plate Monte Carlo (section 6.1.3.1, Table 3), 400 samples.
+const char* const kSquareMc = R"yaml(name: square plate Monte Carlo, 2D uniform flow
+units: us
+model: 3dof
+atmosphere: {pressure_altitude: 15000 ft, temperature: -9 degC}
+flowfield: {type: uniform, velocity: [220 kt, 0, 0]}
+gravity: [0, -32.174, 0]
+fragment: {shape: square_plate, length: 5.13 in, thickness: 1.44 in, density: 1.7793 slug/ft^3}
+aero: {model: flat_plate_empirical, damping: 0.0166 lbf*ft*s}
+release:
+  position: [-0.3 ft, 0.4 ft, 0]
+  orientation: 145.63 deg
+integration: {dt: 1e-4 s, t_max: 5 s}
+stop:
+  plane: {axis: x, at: 15 ft}
+targets:
+  - name: engine_inlet
+    circle: {center: [15 ft, 3.5 ft, 0], diameter: 2.5 ft}
+monte_carlo:
+  samples: 400
+  seed: 7
+  vary:
+    fragment.length:      {uniform: [0.2 ft, 0.5 ft]}
+    fragment.thickness:   {uniform: [0.08 ft, 0.16 ft]}
+    release.orientation:  {uniform: [0 deg, 90 deg]}
+    aero.lift_factor:     {uniform: [0.9, 1.1]}
+    aero.drag_factor:     {uniform: [0.9, 1.1]}
+  damping_scaling: {reference_length: 0.428 ft, exponent: 2}
+output:
+  dir: out/never_written
+  trajectories: 3
+  footprint_bins: 0.25 ft
+  plots: false
+)yaml";
+
+}  // namespace
+
+// ---- determinism ----------------------------------------------------------------------------
+
+TEST(CampaignDeterminism, SameSeedSameResultsWhateverThreadsAndBatchSize) {
+  const Case c = parseCase(kSquareMc, "test.yaml");
+  const CampaignResult ref = runCampaign(c, memoryOnly(1, 64));
+  ASSERT_EQ(ref.samples.size(), 400u);
+  int crossed = 0, hits = 0;
+  double ylo = 1e9, yhi = -1e9, ysum = 0;
+  for (const auto& r : ref.samples) {
+    crossed += r.status == ik::Status::Crossed;
+    hits += r.hits.at(0);
+    if (r.status != ik::Status::Crossed) continue;
+    ylo = std::min(ylo, r.position[1] / kFt);
+    yhi = std::max(yhi, r.position[1] / kFt);
+    ysum += r.position[1] / kFt;
+  }
+  std::printf("square plate MC: %d/400 crossed, %d hit the inlet; y at 15 ft from %.2f to %.2f ft, mean %.2f ft\n",
+              crossed, hits, ylo, yhi, ysum / std::max(crossed, 1));
+  EXPECT_GT(crossed, 300);  // a meaningful comparison: most samples reach the plane
+  struct Config {
+    int threads;
+    std::size_t batch;
+  };
+  for (const Config cf : {Config{2, 64}, Config{1, 1024}, Config{2, 1024}, Config{2, 7}}) {
+    const CampaignResult r = runCampaign(c, memoryOnly(cf.threads, cf.batch));
+    ASSERT_EQ(r.samples.size(), ref.samples.size());
+    EXPECT_EQ(r.threads, cf.threads);
+    int bad = 0;
+    for (std::size_t i = 0; i < r.samples.size(); ++i) {
+      const auto same = sameSample(r.samples[i], ref.samples[i]);
+      if (!same && ++bad <= 3) ADD_FAILURE() << same.message() << " (threads " << cf.threads << ", batch " << cf.batch << ")";
+    }
+    EXPECT_EQ(bad, 0) << "threads " << cf.threads << ", batch " << cf.batch;
+    ASSERT_EQ(r.trajectories.size(), 3u);
+    for (std::size_t k = 0; k < 3; ++k) {
+      ASSERT_EQ(r.trajectories[k].points.size(), ref.trajectories[k].points.size());
+      for (std::size_t j = 0; j < r.trajectories[k].points.size(); ++j) {
+        const auto &p = r.trajectories[k].points[j], &q = ref.trajectories[k].points[j];
+        ASSERT_TRUE(p.t == q.t && p.position == q.position && p.velocity == q.velocity && p.delta == q.delta &&
+                    p.alpha == q.alpha)
+            << "trajectory " << k << " point " << j;
+      }
+    }
+  }
+  // A different seed gives different samples (the comparison above is not vacuous).
+  CampaignOptions other = memoryOnly(1, 64);
+  other.seed = 8;
+  const CampaignResult r8 = runCampaign(c, other);
+  EXPECT_NE(r8.samples[0].varied, ref.samples[0].varied);
+}
+
+TEST(CampaignDeterminism, SamplesCsvByteIdentical) {
+  const Case c = parseCase(kSquareMc, "test.yaml");
+  const fs::path a = freshDir("det_a"), b = freshDir("det_b");
+  CampaignOptions oa = memoryOnly(1, 64), ob = memoryOnly(2, 1024);
+  oa.write_outputs = ob.write_outputs = true;
+  oa.out_dir = a.string();
+  ob.out_dir = b.string();
+  runCampaign(c, oa);
+  runCampaign(c, ob);
+  const std::string sa = slurp(a / "samples.csv"), sb = slurp(b / "samples.csv");
+  EXPECT_EQ(std::count(sa.begin(), sa.end(), '\n'), 401);  // header + one row per sample
+  EXPECT_TRUE(sa == sb) << "samples.csv differs between threads 1 / batch 64 and threads 2 / batch 1024";
+  EXPECT_TRUE(slurp(a / "footprint.csv") == slurp(b / "footprint.csv"));
+  for (int k = 0; k < 3; ++k) {
+    const std::string f = "trajectories/sample_" + std::to_string(k) + ".csv";
+    EXPECT_TRUE(slurp(a / f) == slurp(b / f)) << f;
+  }
+  fs::remove_all(a.parent_path());
+}
+
+// ---- thesis behaviour -----------------------------------------------------------------------
+
+namespace {
+CampaignResult runShipped(const std::string& file) {
+  const Case c = loadCase(std::string(ICETRAJ_SOURCE_DIR) + "/cases/" + file);
+  return runCampaign(c, memoryOnly());
+}
+}  // namespace
+
+TEST(CampaignThesis, DampedSquarePlateReachesInletNearTwoFeetBroadside) {
+  // Section 6.1.1.1, Fig 6.3b: with Cdamp = 0.0166 lbf ft s the square plate is displaced by
+  // about +2.0 ft at the engine inlet plane (x = 15 ft); section 6.1.1.2: after small
+  // oscillations it settles at alpha = 90 deg and is driven by drag.
+  const CampaignResult r = runShipped("uniform_2d_square.yaml");
+  ASSERT_EQ(r.samples.size(), 1u);
+  const SampleResult& s = r.samples[0];
+  ASSERT_EQ(s.status, ik::Status::Crossed);
+  EXPECT_NEAR(s.position[0], 15 * kFt, 1e-12);
+  const double y_ft = s.position[1] / kFt;
+  std::printf("damped square plate: y = %.4f ft at x = 15 ft, t = %.5f s, %.1f ft/s\n", y_ft, s.t,
+              std::hypot(s.velocity[0], s.velocity[1]) / kFt);
+  EXPECT_NEAR(y_ft, 2.0, 0.25);  // read off Fig 6.3b
+  ASSERT_EQ(r.trajectories.size(), 1u);
+  const auto& pts = r.trajectories[0].points;
+  ASSERT_GT(pts.size(), 30u);
+  EXPECT_EQ(pts.front().t, 0.0);
+  EXPECT_EQ(pts.back().t, s.t);
+  EXPECT_EQ(pts.back().position, s.position);
+  double worst = 1;
+  for (std::size_t k = 2 * pts.size() / 3; k < pts.size(); ++k) worst = std::min(worst, std::fabs(std::sin(pts[k].alpha)));
+  std::printf("damped square plate: min |sin(alpha)| over the last third = %.5f (alpha %.2f deg at the inlet)\n", worst,
+              pts.back().alpha * 180 / M_PI);
+  EXPECT_GT(worst, 0.98);
+  // It does start well away from broadside (delta 145.63 deg in still air: alpha 145.63 deg).
+  EXPECT_LT(std::fabs(std::sin(pts.front().alpha)), 0.6);
+}
+
+TEST(CampaignThesis, UndampedSquarePlatePassesLowerThanDamped) {
+  // Fig 6.4: without damping the plate oscillates freely, at times with lift toward the airfoil,
+  // and passes lower (it strikes the airfoil in Fig 6.3a; there is no airfoil here).
+  const CampaignResult d = runShipped("uniform_2d_square.yaml"), u = runShipped("uniform_2d_square_undamped.yaml");
+  ASSERT_EQ(d.samples[0].status, ik::Status::Crossed);
+  ASSERT_EQ(u.samples[0].status, ik::Status::Crossed);
+  std::printf("square plate at x = 15 ft: damped y = %.4f ft, undamped y = %.4f ft\n", d.samples[0].position[1] / kFt,
+              u.samples[0].position[1] / kFt);
+  EXPECT_LT(u.samples[0].position[1], d.samples[0].position[1] - 0.25 * kFt);
+  // Undamped, the plate keeps rotating: its angle of attack does not stay broadside.
+  const auto& pts = u.trajectories.at(0).points;
+  double least = 1;
+  for (std::size_t k = 2 * pts.size() / 3; k < pts.size(); ++k) least = std::min(least, std::fabs(std::sin(pts[k].alpha)));
+  std::printf("undamped square plate: min |sin(alpha)| over the last third = %.5f\n", least);
+}
+
+TEST(CampaignThesis, FuselageFourDofSquarePlate) {
+  // Section 6.2.1.1, Fig 6.14: shed from the side of a fuselage (air along -x, gravity +z), the
+  // damped square plate settles broadside and reaches the inlet plane 45 ft aft with a positive
+  // y displacement, having fallen (z > 0).
+  const CampaignResult r = runShipped("fuselage_4dof_square.yaml");
+  ASSERT_EQ(r.samples.size(), 1u);
+  const SampleResult& s = r.samples[0];
+  ASSERT_EQ(s.status, ik::Status::Crossed);
+  std::printf("fuselage 4-DOF square plate at x = %.4f ft: y = %.4f ft, z = %.4f ft, t = %.5f s\n", s.position[0] / kFt,
+              s.position[1] / kFt, s.position[2] / kFt, s.t);
+  EXPECT_NEAR(s.position[0], -45 * kFt, 1e-12);
+  EXPECT_GT(s.position[2], 0.0);
+  EXPECT_GT(s.position[1], 0.0);
+  EXPECT_LT(s.velocity[0], 0.0);  // carried aft by the air
+  // Free fall for the same time would drop g t^2 / 2: drag on Vz (eq 3.63) makes it less.
+  EXPECT_LT(s.position[2], 0.5 * 32.174 * kFt * s.t * s.t);
+  const auto& pts = r.trajectories.at(0).points;
+  double worst = 1;
+  for (std::size_t k = 2 * pts.size() / 3; k < pts.size(); ++k) worst = std::min(worst, std::fabs(std::sin(pts[k].alpha)));
+  std::printf("fuselage 4-DOF square plate: min |sin(alpha)| over the last third = %.5f\n", worst);
+  EXPECT_GT(worst, 0.95);  // broadside
+}
+
+// ---- Monte Carlo statistics -----------------------------------------------------------------
+
+TEST(CampaignMonteCarlo, UniformReleaseHeightGivesAnalyticHitFraction) {
+  // Vacuum, gravity only, released at 20 m/s along x from height y0 ~ U(0, 2 m): it crosses
+  // x = 10 m at t = 0.5 s, at y = y0 - g t^2 / 2. The target segment y in [0, 0.6] m is hit
+  // when y0 is in [drop, drop + 0.6]: probability 0.6 / 2 = 0.3.
+  const std::string text = R"yaml(units: si
+model: 3dof
+flowfield: {type: uniform, velocity: [0, 0, 0]}
+gravity: [0, -9.80665, 0]
+fragment: {shape: square_plate, length: 0.1, thickness: 0.01}
+aero: {model: none}
+release: {position: [0, 0, 0], velocity: [20, 0, 0]}
+integration: {dt: 1e-3, t_max: 2}
+stop: {plane: {axis: x, at: 10}}
+targets:
+  - name: strip
+    circle: {center: [10, 0.3, 0], diameter: 0.6}
+monte_carlo:
+  samples: 4000
+  seed: 42
+  vary:
+    release.position[1]: {uniform: [0, 2]}
+output: {trajectories: 0}
+)yaml";
+  const Case c = parseCase(text, "test.yaml");
+  const CampaignResult r = runCampaign(c, memoryOnly(2, 256));
+  ASSERT_EQ(r.samples.size(), 4000u);
+  ASSERT_EQ(r.varied_keys, std::vector<std::string>{"release.position[1]"});
+  const double drop = 0.5 * 9.80665 * 0.25;
+  int hits = 0, low = 0;
+  double sum = 0;
+  for (const auto& s : r.samples) {
+    ASSERT_EQ(s.status, ik::Status::Crossed);
+    ASSERT_EQ(s.varied.size(), 1u);
+    const double y0 = s.varied[0];
+    ASSERT_GT(y0, 0.0);
+    ASSERT_LT(y0, 2.0);
+    sum += y0;
+    low += y0 < 0.5;
+    EXPECT_NEAR(s.t, 0.5, 1e-12);
+    EXPECT_NEAR(s.position[1], y0 - drop, 1e-12);
+    // the hit flag is the segment test on the crossing point
+    const bool in = std::fabs(s.position[1] - 0.3) <= 0.3;
+    EXPECT_EQ(s.hits.at(0), in ? 1 : 0) << "sample " << s.sample << " y " << s.position[1];
+    hits += s.hits[0];
+  }
+  const double n = 4000, p = hits / n, se = std::sqrt(0.3 * 0.7 / n);
+  std::printf("uniform release height: hit fraction %.4f (expected 0.3, se %.4f); mean y0 %.4f\n", p, se, sum / n);
+  EXPECT_NEAR(p, 0.3, 4 * se);
+  EXPECT_NEAR(sum / n, 1.0, 4 * (2 / std::sqrt(12.0)) / std::sqrt(n));
+  EXPECT_NEAR(low / n, 0.25, 4 * std::sqrt(0.25 * 0.75 / n));
+}
+
+TEST(CampaignMonteCarlo, NormalDistributionMomentsAndHitFraction) {
+  // Vacuum, no gravity: the crossing height is the release height y0 ~ N(0.5, 0.2). The
+  // segment [0.5, 0.9] m is hit with probability Phi(2) - Phi(0).
+  const std::string text = R"yaml(units: si
+model: 4dof
+flowfield: {type: uniform, velocity: [0, 0, 0]}
+gravity: [0, 0, 0]
+fragment: {shape: square_plate, length: 0.1, thickness: 0.01}
+aero: {model: none}
+release: {position: [0, 0, 0], velocity: [20, 0, 0]}
+integration: {dt: 1e-3, t_max: 2}
+stop: {plane: {axis: x, at: 10}}
+targets:
+  - name: strip
+    rectangle: {center: [10, 0.7, 0], size: [0.4, 1]}
+monte_carlo:
+  samples: 5000
+  seed: 3
+  vary:
+    release.position[1]: {normal: [0.5, 0.2]}
+    aero.drag_factor: {normal: [1.0, 0.05]}
+output: {trajectories: 0}
+)yaml";
+  const Case c = parseCase(text, "test.yaml");
+  const CampaignResult r = runCampaign(c, memoryOnly(2, 512));
+  ASSERT_EQ(r.samples.size(), 5000u);
+  const double n = 5000;
+  const double mean[2] = {0.5, 1.0}, sd[2] = {0.2, 0.05};
+  for (int j = 0; j < 2; ++j) {
+    double s1 = 0, s2 = 0;
+    for (const auto& s : r.samples) s1 += s.varied.at(j);
+    const double m = s1 / n;
+    for (const auto& s : r.samples) s2 += (s.varied[j] - m) * (s.varied[j] - m);
+    const double sdev = std::sqrt(s2 / (n - 1));
+    std::printf("normal [%g, %g]: sample mean %.5f, sd %.5f\n", mean[j], sd[j], m, sdev);
+    EXPECT_NEAR(m, mean[j], 3 * sd[j] / std::sqrt(n)) << r.varied_keys[j];
+    EXPECT_NEAR(sdev, sd[j], 3 * sd[j] / std::sqrt(2 * n)) << r.varied_keys[j];
+  }
+  // The two keys are drawn from independent streams: their correlation is ~0.
+  {
+    double sxy = 0, sx = 0, sy = 0, sxx = 0, syy = 0;
+    for (const auto& s : r.samples) {
+      const double x = s.varied[0], y = s.varied[1];
+      sx += x, sy += y, sxy += x * y, sxx += x * x, syy += y * y;
+    }
+    const double cov = sxy / n - sx / n * sy / n;
+    const double rho = cov / std::sqrt((sxx / n - sx / n * sx / n) * (syy / n - sy / n * sy / n));
+    EXPECT_LT(std::fabs(rho), 4 / std::sqrt(n));
+  }
+  int hits = 0;
+  for (const auto& s : r.samples) {
+    ASSERT_EQ(s.status, ik::Status::Crossed);
+    EXPECT_NEAR(s.position[1], s.varied[0], 1e-12);
+    hits += s.hits.at(0);
+  }
+  const double pexp = normalCdf(2.0) - normalCdf(0.0), p = hits / n;
+  std::printf("normal release height: hit fraction %.4f (expected %.4f)\n", p, pexp);
+  EXPECT_NEAR(p, pexp, 4 * std::sqrt(pexp * (1 - pexp) / n));
+}
+
+// ---- eq 6.1 damping scaling -----------------------------------------------------------------
+
+TEST(CampaignDampingScaling, DampingGrowsAsLengthSquared) {
+  // Eq 6.1: Cdamp = 0.0166 (L / L0)^2 lbf ft s, L0 = 0.428 ft for the square plate.
+  const Case c = parseCase(kSquareMc, "test.yaml");
+  const CampaignSetup setup(c);
+  const double cd0 = 0.0166 * 4.4482216152605 * kFt, L0 = 0.428 * kFt;
+  ASSERT_NEAR(c.aero.damping[1], cd0, 1e-12 * cd0);
+  Case work = setup.baseCase();
+  std::vector<double> varied;
+  ik::FragmentState s;
+  ik::FragmentParams p;
+  double lo = 1e9, hi = 0;
+  for (std::int64_t i = 0; i < 200; ++i) {
+    setup.drawSample(i, c.monte_carlo->seed, work, varied, s, p);
+    const double L = varied.at(0);  // fragment.length
+    ASSERT_EQ(work.fragment.length, L);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(p.damping[k], cd0 * (L / L0) * (L / L0), 1e-12 * cd0) << "sample " << i;
+    lo = std::min(lo, p.damping[1] / cd0);
+    hi = std::max(hi, p.damping[1] / cd0);
+    // the rest of the sample: a square plate of that size, the varied factors and orientation
+    EXPECT_NEAR(p.area, L * L, 1e-15);
+    EXPECT_EQ(p.lift_factor, varied.at(3));
+    EXPECT_EQ(p.drag_factor, varied.at(4));
+    EXPECT_EQ(s.delta, varied.at(2));
+  }
+  // L from 0.2 to 0.5 ft: Cdamp / Cdamp0 from (0.2/0.428)^2 = 0.22 to (0.5/0.428)^2 = 1.36
+  EXPECT_LT(lo, 0.3);
+  EXPECT_GT(hi, 1.2);
+  // fragmentOf on a resolved case: L = L0 gives Cdamp0; 2 L0 gives 4 Cdamp0.
+  Case one = c;
+  one.fragment.length = L0;
+  setup.fragmentOf(one, s, p);
+  EXPECT_NEAR(p.damping[1], cd0, 1e-12 * cd0);
+  one.fragment.length = 2 * L0;
+  setup.fragmentOf(one, s, p);
+  EXPECT_NEAR(p.damping[1], 4 * cd0, 1e-12 * cd0);
+}
+
+TEST(CampaignDampingScaling, ScaledRunEqualsRunWithScaledDamping) {
+  // End to end: a 0.2 m plate with Cdamp0 = 0.01 N m s and damping_scaling L0 = 0.1 m flies
+  // like the same plate with Cdamp = 0.04 N m s and no scaling, and not like Cdamp = 0.01.
+  const std::string base = R"yaml(units: si
+model: 3dof
+atmosphere: {pressure_altitude: 4572}
+flowfield: {type: uniform, velocity: [113.18, 0, 0]}
+gravity: [0, -9.80665, 0]
+fragment: {shape: square_plate, length: 0.2, thickness: 0.03}
+release: {position: [-0.09, 0.12, 0], orientation: 145.63 deg}
+integration: {dt: 1e-4, t_max: 5}
+stop: {plane: {axis: x, at: 4.572}}
+output: {trajectories: 0}
+)yaml";
+  const Case scaled = parseCase(base + "aero: {model: flat_plate_empirical, damping: 0.01}\n"
+                                       "monte_carlo: {samples: 1, damping_scaling: {reference_length: 0.1, exponent: 2}}\n",
+                                "test.yaml");
+  const Case direct = parseCase(base + "aero: {model: flat_plate_empirical, damping: 0.04}\n", "test.yaml");
+  const Case plain = parseCase(base + "aero: {model: flat_plate_empirical, damping: 0.01}\n", "test.yaml");
+  const SampleResult a = runCampaign(scaled, memoryOnly()).samples.at(0);
+  const SampleResult b = runCampaign(direct, memoryOnly()).samples.at(0);
+  const SampleResult d = runCampaign(plain, memoryOnly()).samples.at(0);
+  ASSERT_EQ(a.status, ik::Status::Crossed);
+  ASSERT_EQ(b.status, ik::Status::Crossed);
+  std::printf("damping scaling: y at plane %.6f m (scaled), %.6f m (4x damping), %.6f m (unscaled)\n", a.position[1],
+              b.position[1], d.position[1]);
+  EXPECT_NEAR(a.t, b.t, 1e-12);
+  EXPECT_NEAR(a.position[1], b.position[1], 1e-9);
+  EXPECT_GT(std::fabs(a.position[1] - d.position[1]), 1e-3);
+}
+
+// ---- a lane that fails (kernel level) -------------------------------------------------------
+
+namespace {
+const char* name(ik::Model m) { return m == ik::Model::Dof3 ? "3dof" : m == ik::Model::Dof4 ? "4dof" : "6dof"; }
+
+ik::FragmentParams lumpParams() {
+  ik::FragmentParams p;
+  p.mass = 1.0;
+  p.area = 0.01;
+  p.chord = 0.1;
+  p.inertia = {{{1e-3, 0, 0}, {0, 1e-3, 0}, {0, 0, 1e-3}}};
+  return p;
+}
+}  // namespace
+
+namespace {
+/// Uniform air along +x, except NaN velocity above y = y_bad (as a broken flowfield would give).
+class PoisonedFlow final : public ik::FlowField {
+ public:
+  PoisonedFlow(double u, double y_bad) : u_(u), y_bad_(y_bad) {}
+  void sample(const ik::FlowQuery& q) const override {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (std::size_t i = 0; i < q.n; ++i) {
+      if (q.active && !q.active[i]) continue;
+      const bool bad = q.y[i] > y_bad_;
+      q.u[i] = bad ? nan : u_;
+      q.v[i] = bad ? nan : 0.0;
+      q.w[i] = bad ? nan : 0.0;
+      if (q.flag) q.flag[i] = ik::kFlowOk;  // the field does not even say so
+    }
+  }
+
+ private:
+  double u_, y_bad_;
+};
+}  // namespace
+
+TEST(FailedLane, NonFiniteLaneFailsAndTheBatchGoesOn) {
+  const double U = 30.0, y_bad = 0.35, X = 2.0, dt = 1e-3;
+  PoisonedFlow poison(U, y_bad);
+  ik::UniformFlow clean({U, 0, 0});
+  auto cfgFor = [&](ik::Model m) {
+    ik::IntegratorConfig cfg;
+    cfg.model = m;
+    cfg.aero = ik::AeroModel::SphereDrag;
+    cfg.air_density = 1.2;
+    cfg.gravity = {0, 0, 0};
+    cfg.dt = dt;
+    cfg.t_max = 5.0;
+    cfg.stop_plane = ik::StopPlane{{X, 0, 0}, {1, 0, 0}};
+    return cfg;
+  };
+  const int n = 21;
+  auto stateOf = [](int i) {
+    ik::FragmentState s;
+    s.velocity = {0, -3.0 + 0.3 * i, 0};  // -3 .. +3 m/s upward
+    return s;
+  };
+  auto goesBad = [](int i) { return -3.0 + 0.3 * i > 0.45; };  // vy 0.3 m/s rises ~0.24 m by x = 2 m
+  for (ik::Model model : {ik::Model::Dof3, ik::Model::Dof4, ik::Model::Dof6}) {
+    const auto cfg = cfgFor(model);
+    ik::Integrator integ(cfg, poison), ref(cfg, clean);
+    ik::ParticleBatch b(model, n), bref(model, n);
+    for (int i = 0; i < n; ++i) {
+      b.set(i, stateOf(i), lumpParams());
+      bref.set(i, stateOf(i), lumpParams());
+    }
+    integ.run(b);
+    ref.run(bref);
+    // The good lanes alone, in a batch of their own, with the same flowfield.
+    std::vector<int> good;
+    for (int i = 0; i < n; ++i)
+      if (!goesBad(i)) good.push_back(i);
+    ik::ParticleBatch bg(model, good.size());
+    for (std::size_t k = 0; k < good.size(); ++k) bg.set(k, stateOf(good[k]), lumpParams());
+    integ.run(bg);
+    int failed = 0;
+    for (int i = 0; i < n; ++i) {
+      const auto& ev = b.event(i);
+      if (goesBad(i)) {
+        ++failed;
+        EXPECT_EQ(b.status(i), ik::Status::Failed) << name(model) << " lane " << i;
+        for (int k = 0; k < 3; ++k) EXPECT_TRUE(std::isfinite(ev.state.position[k]));
+        // where it happened: within a step of the poisoned region's edge, before the plane
+        EXPECT_NEAR(ev.state.position[1], y_bad, 4.0 * dt) << name(model) << " lane " << i;
+        EXPECT_LT(ev.state.position[0], X);
+        EXPECT_LT(ev.t, bref.event(i).t);
+      } else {
+        ASSERT_EQ(b.status(i), ik::Status::Crossed) << name(model) << " lane " << i;
+        EXPECT_EQ(bref.status(i), ik::Status::Crossed);
+        EXPECT_NEAR(ev.state.position[0], X, 1e-12);
+        // The same as in a clean flowfield, and bitwise the same as without the failing lanes.
+        EXPECT_NEAR(ev.t, bref.event(i).t, 1e-12);
+        EXPECT_NEAR(ev.state.position[1], bref.event(i).state.position[1], 1e-12);
+        const std::size_t k = std::find(good.begin(), good.end(), i) - good.begin();
+        EXPECT_EQ(ev.t, bg.event(k).t);
+        EXPECT_EQ(ev.state.position[1], bg.event(k).state.position[1]);
+        EXPECT_EQ(ev.state.velocity[0], bg.event(k).state.velocity[0]);
+      }
+    }
+    EXPECT_EQ(failed, 9);
+    EXPECT_EQ(b.activeCount(), 0u);
+  }
+}
+
+}  // namespace icetraj::io
