@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "io/aero_csv.hpp"
+#include "io/flowfield_factory.hpp"
 #include "io/case_file.hpp"
 #include "io/outputs.hpp"
 #include "io/sampling.hpp"
@@ -44,20 +45,6 @@ struct CampaignSetup::MeshShape {
 namespace {
 
 std::string where(const Case& c) { return c.loc.str(); }
-
-std::unique_ptr<kernel::FlowField> makeFlow(const Case& c) {
-  const FlowfieldSpec& f = c.flowfield;
-  switch (f.type) {
-    case FlowfieldType::Uniform: return std::make_unique<kernel::UniformFlow>(f.velocity);
-    case FlowfieldType::Analytic:
-      if (f.analytic_kind == AnalyticKind::Cylinder)
-        return std::make_unique<kernel::CylinderFlow>(f.velocity, f.radius, f.center);
-      return std::make_unique<kernel::SphereFlow>(f.velocity, f.radius, f.center);
-    case FlowfieldType::Mesh:
-      throw InputError("flowfield.type: mesh flowfields are not available in this build yet (" + where(c) + ")");
-  }
-  throw InputError("flowfield.type: unknown");
-}
 
 kernel::MassProperties shapeProperties(const FragmentSpec& f) {
   switch (f.shape) {
