@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # One GoogleTest executable per library; each folder's *_test.cpp are picked up.
-foreach(lib kernel io)
+foreach(lib kernel mesh io)
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*_test.cpp)
   if(_srcs)
     add_executable(${lib}_tests ${_srcs})
@@ -11,3 +11,125 @@ foreach(lib kernel io)
     gtest_discover_tests(${lib}_tests PROPERTIES ENVIRONMENT OMP_NUM_THREADS=2 DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+
+# ============================================================================================
+# Program-level tests (tests/cli/, cases/smoke/, docs/embedding_example.cpp): they run the real
+# icetraj-batch. Labels: smoke (cases/smoke/*.yaml against their .expect files), determinism
+# (byte-identical samples.csv across --threads and --batch-size), cli (--help, --version and
+# refused inputs: tests/cli/bad/*.yaml), docs (the README's embedding example).
+# ============================================================================================
+add_executable(icetraj_smoke_check ${CMAKE_CURRENT_SOURCE_DIR}/cli/smoke_check.cpp)
+target_compile_features(icetraj_smoke_check PRIVATE cxx_std_20)
+target_link_libraries(icetraj_smoke_check PRIVATE icetraj_warnings)
+
+set(ICETRAJ_SMOKE_DIR ${PROJECT_SOURCE_DIR}/cases/smoke)
+set(ICETRAJ_SMOKE_OUT ${PROJECT_BINARY_DIR}/smoke)
+
+# icetraj_smoke_test(NAME CASE [ARGS "..."] [FIXTURE f]): runs cases/smoke/CASE.yaml with
+# --quiet --no-plots --out <build>/smoke/NAME [ARGS], then checks cases/smoke/CASE.expect.
+function(icetraj_smoke_test name case)
+  cmake_parse_arguments(S "" "ARGS;FIXTURE" "" ${ARGN})
+  add_test(NAME smoke_${name}
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:icetraj-batch> -DCHECKER=$<TARGET_FILE:icetraj_smoke_check>
+                   -DCASE=${ICETRAJ_SMOKE_DIR}/${case}.yaml -DEXPECT=${ICETRAJ_SMOKE_DIR}/${case}.expect
+                   -DOUT=${ICETRAJ_SMOKE_OUT}/${name} "-DARGS=${S_ARGS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_smoke.cmake
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  set_tests_properties(smoke_${name} PROPERTIES LABELS smoke TIMEOUT 120)
+  if(S_FIXTURE)
+    set_tests_properties(smoke_${name} PROPERTIES FIXTURES_SETUP ${S_FIXTURE})
+  endif()
+endfunction()
+
+file(GLOB _smoke_cases CONFIGURE_DEPENDS ${ICETRAJ_SMOKE_DIR}/*.yaml)
+foreach(f ${_smoke_cases})
+  get_filename_component(n ${f} NAME_WE)
+  icetraj_smoke_test(${n} ${n})
+endforeach()
+
+# The same Monte Carlo with 1 and 2 threads, and with 64 and 1024 lanes per thread: samples.csv
+# (and footprint.csv) must be byte-identical (CASES.md: whatever the thread or process count).
+icetraj_smoke_test(plate_2d_mc_threads1 plate_2d_mc ARGS "--threads 1 --batch-size 16" FIXTURE mc_threads)
+icetraj_smoke_test(plate_2d_mc_threads2 plate_2d_mc ARGS "--threads 2 --batch-size 16" FIXTURE mc_threads)
+icetraj_smoke_test(plate_2d_mc_batch64 plate_2d_mc ARGS "--threads 2 --batch-size 64" FIXTURE mc_batch)
+icetraj_smoke_test(plate_2d_mc_batch1024 plate_2d_mc ARGS "--threads 2 --batch-size 1024" FIXTURE mc_batch)
+foreach(pair "threads;threads1;threads2;mc_threads" "batch_size;batch64;batch1024;mc_batch")
+  list(GET pair 0 what)
+  list(GET pair 1 a)
+  list(GET pair 2 b)
+  list(GET pair 3 fixture)
+  foreach(file samples footprint)
+    add_test(NAME determinism_${what}_${file}_csv
+             COMMAND ${CMAKE_COMMAND} -E compare_files ${ICETRAJ_SMOKE_OUT}/plate_2d_mc_${a}/${file}.csv
+                     ${ICETRAJ_SMOKE_OUT}/plate_2d_mc_${b}/${file}.csv)
+    set_tests_properties(determinism_${what}_${file}_csv PROPERTIES LABELS "smoke;determinism" FIXTURES_REQUIRED ${fixture})
+  endforeach()
+endforeach()
+
+# --help and --version.
+add_test(NAME cli_help COMMAND icetraj-batch --help)
+set_tests_properties(cli_help PROPERTIES LABELS cli
+  PASS_REGULAR_EXPRESSION "Usage: .*icetraj-batch.*case.*--samples.*--threads.*--out.*--no-plots.*--batch-size")
+add_test(NAME cli_version COMMAND icetraj-batch --version)
+set_tests_properties(cli_version PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "^icetraj-batch ${PROJECT_VERSION}\n$")
+
+# Broken case files: one test each (tests/cli/run_bad.cmake says what passes).
+set(ICETRAJ_CLI_OUT ${PROJECT_BINARY_DIR}/cli)
+function(icetraj_bad_test name)
+  cmake_parse_arguments(B "STRICT" "CASE;ARGS;EXPECT" "" ${ARGN})
+  set(defs -DEXE=$<TARGET_FILE:icetraj-batch> -DOUT=${ICETRAJ_CLI_OUT}/${name} "-DARGS=${B_ARGS}")
+  if(B_CASE)
+    list(APPEND defs -DCASE=${B_CASE})
+  else()
+    list(APPEND defs "-DEXPECT=${B_EXPECT}")
+  endif()
+  if(B_STRICT)
+    list(APPEND defs -DSTRICT=ON)
+  endif()
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_bad.cmake
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  set_tests_properties(${name} PROPERTIES LABELS cli TIMEOUT 150)
+endfunction()
+
+file(GLOB _bad_cases CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad/*.yaml)
+foreach(f ${_bad_cases})
+  get_filename_component(n ${f} NAME_WE)
+  icetraj_bad_test(cli_bad_${n} CASE ${f})
+  # What CASES.md asks of the message but the program does not print yet ("# expect-todo:"):
+  # a disabled *_strict test per file (ctest lists it as not run); enable it once fixed.
+  file(STRINGS ${f} _todo REGEX "^# expect-todo: ")
+  if(_todo)
+    icetraj_bad_test(cli_bad_${n}_strict CASE ${f} STRICT)
+    set_tests_properties(cli_bad_${n}_strict PROPERTIES DISABLED TRUE)
+  endif()
+endforeach()
+
+# Bad command lines (no case file problem): refused with a message, never a crash.
+set(_ok_case ${ICETRAJ_SMOKE_DIR}/vacuum_3dof.yaml)
+icetraj_bad_test(cli_no_arguments EXPECT "case is required")
+icetraj_bad_test(cli_missing_case_file ARGS "${CMAKE_CURRENT_SOURCE_DIR}/cli/bad/no_such_case.yaml"
+                 EXPECT "cannot open case file|no_such_case.yaml")
+icetraj_bad_test(cli_case_is_a_folder ARGS "${CMAKE_CURRENT_SOURCE_DIR}/cli/bad" EXPECT "is a folder, not a case file")
+icetraj_bad_test(cli_unknown_option ARGS "${_ok_case} --frobnicate" EXPECT "--frobnicate")
+icetraj_bad_test(cli_two_case_files ARGS "${_ok_case} ${_ok_case}" EXPECT "not expected")
+icetraj_bad_test(cli_threads_negative ARGS "${_ok_case} --threads -1" EXPECT "--threads")
+icetraj_bad_test(cli_threads_not_a_number ARGS "${_ok_case} --threads abc" EXPECT "--threads")
+icetraj_bad_test(cli_samples_zero ARGS "${_ok_case} --samples 0" EXPECT "--samples")
+icetraj_bad_test(cli_batch_size_zero ARGS "${_ok_case} --batch-size 0" EXPECT "--batch-size")
+icetraj_bad_test(cli_out_unwritable ARGS "${_ok_case} --quiet --no-plots --out /proc/forbidden" EXPECT "/proc/forbidden")
+file(WRITE ${ICETRAJ_CLI_OUT}/not_a_folder.txt "a file where --out wants a folder\n")
+icetraj_bad_test(cli_out_is_a_file ARGS "${_ok_case} --quiet --no-plots --out ${ICETRAJ_CLI_OUT}/not_a_folder.txt"
+                 EXPECT "not_a_folder.txt")
+# Known program bugs, disabled until fixed (see the README's test section):
+# --threads 100000 dies with SIGSEGV inside libgomp's GOMP_parallel.
+icetraj_bad_test(cli_threads_huge ARGS "${_ok_case} --quiet --no-plots --out ${ICETRAJ_CLI_OUT}/threads_huge_out --threads 100000"
+                 EXPECT "--threads")
+# --seed -5 is accepted (wrapped to 2^64 - 5) instead of refused.
+icetraj_bad_test(cli_seed_negative ARGS "${_ok_case} --quiet --no-plots --out ${ICETRAJ_CLI_OUT}/seed_negative_out --seed -5"
+                 EXPECT "--seed")
+set_tests_properties(cli_threads_huge cli_seed_negative PROPERTIES DISABLED TRUE)
+
+# The README's library example (docs/embedding_example.cpp) must compile and run.
+add_executable(docs_embedding_example ${PROJECT_SOURCE_DIR}/docs/embedding_example.cpp)
+target_link_libraries(docs_embedding_example PRIVATE icetraj::kernel icetraj_warnings)
+add_test(NAME docs_embedding_example COMMAND docs_embedding_example)
+set_tests_properties(docs_embedding_example PROPERTIES LABELS docs PASS_REGULAR_EXPRESSION "^crossed after [0-9]+ steps")
