@@ -25,13 +25,16 @@ target_link_libraries(icetraj_smoke_check PRIVATE icetraj_warnings)
 set(ICETRAJ_SMOKE_DIR ${PROJECT_SOURCE_DIR}/cases/smoke)
 set(ICETRAJ_SMOKE_OUT ${PROJECT_BINARY_DIR}/smoke)
 
-# icetraj_smoke_test(NAME CASE [ARGS "..."] [FIXTURE f]): runs cases/smoke/CASE.yaml with
-# --quiet --no-plots --out <build>/smoke/NAME [ARGS], then checks cases/smoke/CASE.expect.
+# icetraj_smoke_test(NAME CASE [ARGS "..."] [FIXTURE f] [DIR d]): runs d/CASE.yaml (d: cases/smoke)
+# with --quiet --no-plots --out <build>/smoke/NAME [ARGS], then checks d/CASE.expect.
 function(icetraj_smoke_test name case)
-  cmake_parse_arguments(S "" "ARGS;FIXTURE" "" ${ARGN})
+  cmake_parse_arguments(S "" "ARGS;FIXTURE;DIR" "" ${ARGN})
+  if(NOT S_DIR)
+    set(S_DIR ${ICETRAJ_SMOKE_DIR})
+  endif()
   add_test(NAME smoke_${name}
            COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:icetraj-batch> -DCHECKER=$<TARGET_FILE:icetraj_smoke_check>
-                   -DCASE=${ICETRAJ_SMOKE_DIR}/${case}.yaml -DEXPECT=${ICETRAJ_SMOKE_DIR}/${case}.expect
+                   -DCASE=${S_DIR}/${case}.yaml -DEXPECT=${S_DIR}/${case}.expect
                    -DOUT=${ICETRAJ_SMOKE_OUT}/${name} "-DARGS=${S_ARGS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_smoke.cmake
            WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
   set_tests_properties(smoke_${name} PROPERTIES LABELS smoke TIMEOUT 120)
@@ -127,6 +130,9 @@ icetraj_bad_test(cli_threads_huge ARGS "${_ok_case} --quiet --no-plots --out ${I
 icetraj_bad_test(cli_seed_negative ARGS "${_ok_case} --quiet --no-plots --out ${ICETRAJ_CLI_OUT}/seed_negative_out --seed -5"
                  EXPECT "--seed")
 set_tests_properties(cli_threads_huge cli_seed_negative PROPERTIES DISABLED TRUE)
+# monte_carlo.vary of stop.plane.at is accepted and recorded but has no effect.
+icetraj_smoke_test(known_bug_vary_stop_plane vary_stop_plane DIR ${CMAKE_CURRENT_SOURCE_DIR}/cli/known_bugs)
+set_tests_properties(smoke_known_bug_vary_stop_plane PROPERTIES DISABLED TRUE)
 
 # The README's library example (docs/embedding_example.cpp) must compile and run.
 add_executable(docs_embedding_example ${PROJECT_SOURCE_DIR}/docs/embedding_example.cpp)

@@ -1,0 +1,27 @@
+# Runs one smoke case through the real icetraj-batch, then checks its outputs (ctest, cmake -P).
+#   cmake -DEXE=icetraj-batch -DCHECKER=icetraj_smoke_check -DCASE=cases/smoke/x.yaml
+#         -DEXPECT=cases/smoke/x.expect -DOUT=<build>/smoke/x [-DARGS="--threads 1"] -P run_smoke.cmake
+# The output folder is removed first, so that outputs of an earlier run can never pass the check.
+foreach(v EXE CHECKER CASE EXPECT OUT)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "run_smoke.cmake: -D${v}=... is required")
+  endif()
+endforeach()
+separate_arguments(extra UNIX_COMMAND "${ARGS}")
+file(REMOVE_RECURSE "${OUT}")
+set(cmd "${EXE}" "${CASE}" --quiet --no-plots --out "${OUT}" ${extra})
+string(REPLACE ";" " " shown "${cmd}")
+message(STATUS "running: ${shown}")
+execute_process(COMMAND ${cmd} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+message(STATUS "stdout:\n${out}")
+if(err)
+  message(STATUS "stderr:\n${err}")
+endif()
+if(NOT rc STREQUAL "0")
+  message(FATAL_ERROR "icetraj-batch failed (exit status: ${rc})")
+endif()
+execute_process(COMMAND "${CHECKER}" "${OUT}" "${EXPECT}" RESULT_VARIABLE crc OUTPUT_VARIABLE cout ERROR_VARIABLE cerr)
+message(STATUS "${cout}${cerr}")
+if(NOT crc STREQUAL "0")
+  message(FATAL_ERROR "the outputs in ${OUT} do not match ${EXPECT}")
+endif()
