@@ -9,6 +9,8 @@ PACKAGES=(
   libeigen3-dev libembree-dev libsuitesparse-dev libyaml-cpp-dev
   libgtest-dev libgmock-dev libbenchmark-dev librandom123-dev libcli11-dev libfmt-dev zlib1g-dev
   python3-matplotlib python3-numpy
+  libopenmpi-dev openmpi-bin   # optional MPI build: cmake -DICETRAJ_ENABLE_MPI=ON (cmake/mpi.cmake)
+  libcgns-dev                  # CGNS mesh reader (io/cgns.cmake); without it .cgns files are refused
 )
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

@@ -138,12 +138,22 @@ struct DampingScaling {  // thesis eq 6.1: Cdamp = Cdamp0 (L / L0)^exponent
   double exponent = 2;
 };
 
+/// monte_carlo.stop_when: stop once the 95% Wilson interval of a target's hit probability is
+/// narrow enough, judged on the in-order prefix of samples at chunk boundaries (deterministic).
+struct StopWhenSpec {
+  std::string target;         // a targets[].name
+  double ci_halfwidth = 0;    // stop when (hi - lo) / 2 < this (a probability, in (0, 0.5])
+  std::int64_t min_samples = 0;  // never stop before this many samples
+  SourceLoc loc;
+};
+
 struct MonteCarloSpec {
   std::int64_t samples = 1;
   std::uint64_t seed = 1;
   std::string sampling = "random";  // random | lhs | sobol
   std::vector<VarySpec> vary;
   std::optional<DampingScaling> damping_scaling;
+  std::optional<StopWhenSpec> stop_when;  // absent: run all samples
 };
 
 struct OutputSpec {

@@ -1155,7 +1155,7 @@ void parseVary(const Ctx& ctx, const Val& v, Case& c, MonteCarloSpec& mc) {
 
 void parseMonteCarlo(const Ctx& ctx, const Val& v, Case& c) {
   const MapView m(ctx, v);
-  m.allowOnly({"samples", "seed", "sampling", "vary", "damping_scaling"});
+  m.allowOnly({"samples", "seed", "sampling", "vary", "damping_scaling", "stop_when"});
   MonteCarloSpec mc;
   if (const Val* p = m.find("samples")) mc.samples = readInt(ctx, *p, 1, std::int64_t{1} << 50);
   if (const Val* p = m.find("seed")) mc.seed = readUInt64(ctx, *p);
@@ -1177,6 +1177,27 @@ void parseMonteCarlo(const Ctx& ctx, const Val& v, Case& c) {
     mc.damping_scaling = ds;
   }
   if (const Val* p = m.find("vary")) parseVary(ctx, *p, c, mc);
+  if (const Val* p = m.find("stop_when")) {
+    // Adaptive stopping (the targets are parsed before monte_carlo, so the name can be checked).
+    const MapView d(ctx, *p);
+    d.allowOnly({"target", "ci_halfwidth", "min_samples"});
+    StopWhenSpec sw;
+    sw.loc = SourceLoc{ctx.file, p->key_line, 0};
+    const Val& tv = d.require("target", "the name of one of targets");
+    sw.target = readString(ctx, tv, "a target name");
+    std::vector<std::string_view> names;
+    for (const TargetSpec& t : c.targets) names.push_back(t.name);
+    if (std::find(names.begin(), names.end(), sw.target) == names.end())
+      fail(ctx, tv.path, tv.line,
+           "no target is named \"" + sw.target + "\"" +
+               (names.empty() ? std::string(" (the case has no targets)") : " (targets: " + join(names) + ")"));
+    const Val& hv = d.require("ci_halfwidth", "half-width of the 95% interval of the hit probability, e.g. 0.005");
+    sw.ci_halfwidth = readQuantity(ctx, hv, kNone);
+    if (!(sw.ci_halfwidth > 0 && sw.ci_halfwidth <= 0.5))
+      fail(ctx, hv.path, hv.line, "must be a probability in (0, 0.5], got " + describe(hv.node));
+    if (const Val* q = d.find("min_samples")) sw.min_samples = readInt(ctx, *q, 0, std::int64_t{1} << 50);
+    mc.stop_when = sw;
+  }
   c.monte_carlo = std::move(mc);
 }
 
@@ -1642,6 +1663,16 @@ std::string caseToJson(const Case& c) {
       w.beginObject();
       w.field("reference_length", mc.damping_scaling->reference_length);
       w.field("exponent", mc.damping_scaling->exponent);
+      w.endObject();
+    } else {
+      w.null();
+    }
+    w.key("stop_when");
+    if (mc.stop_when) {
+      w.beginObject();
+      w.field("target", mc.stop_when->target);
+      w.field("ci_halfwidth", mc.stop_when->ci_halfwidth);
+      w.field("min_samples", mc.stop_when->min_samples);
       w.endObject();
     } else {
       w.null();

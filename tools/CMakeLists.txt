@@ -4,3 +4,4 @@ target_link_libraries(icetraj-batch PRIVATE icetraj::io icetraj_warnings icetraj
 include(${CMAKE_CURRENT_SOURCE_DIR}/aero_tables.cmake)
 # The plot script sits next to icetraj-batch, which runs it after a campaign (output.plots).
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/icetraj-plot ${CMAKE_CURRENT_BINARY_DIR}/icetraj-plot COPYONLY)
+include(${CMAKE_CURRENT_SOURCE_DIR}/probe.cmake)

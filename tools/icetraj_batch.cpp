@@ -1,7 +1,9 @@
 // icetraj-batch CASE.yaml: runs a trajectory case or a Monte Carlo campaign (CASES.md).
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -42,44 +44,81 @@ void report(const icetraj::io::Case& c, const icetraj::io::CampaignResult& r, co
   for (std::size_t k = 0; k < c.targets.size(); ++k)
     std::printf("  target %s: %lld hits, probability %.4f\n", c.targets[k].name.c_str(), (long long)hits[k],
                 n ? double(hits[k]) / double(n) : 0.0);
-  std::printf("  %.3f s wall, %d threads, %.0f samples/s, %.1f ns per particle-step; outputs in %s\n", r.wall_time_s,
-              r.threads, r.wall_time_s > 0 ? n / r.wall_time_s : 0.0,
-              r.particle_steps ? 1e9 * r.wall_time_s * r.threads / double(r.particle_steps) : 0.0, out_dir.c_str());
+  if (r.stopped_early)
+    std::printf("  stopped early at %lld of %lld samples: monte_carlo.stop_when met (95%% half-width %.4g)\n",
+                (long long)n, (long long)r.samples_requested, r.stop_ci_halfwidth);
+  if (r.resumed_from > 0) std::printf("  resumed: %lld samples kept from the interrupted run\n", (long long)r.resumed_from);
+  const std::int64_t ran = n - r.resumed_from;
+  const int cores = r.threads * r.processes;
+  std::printf("  %.3f s wall, %d threads x %d processes, %.0f samples/s, %.1f ns per particle-step; outputs in %s\n",
+              r.wall_time_s, r.threads, r.processes, r.wall_time_s > 0 ? double(ran) / r.wall_time_s : 0.0,
+              r.particle_steps ? 1e9 * r.wall_time_s * cores / double(r.particle_steps) : 0.0, out_dir.c_str());
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // First: under mpirun, every rank runs this program; rank 0 alone prints and writes.
+  icetraj::io::MpiEnvironment mpi(argc, argv);
   CLI::App app{"icetraj-batch: ice-fragment trajectories and Monte Carlo shedding campaigns (Suares 2005)"};
   app.set_version_flag("--version", std::string("icetraj-batch ") + ICETRAJ_VERSION);
   std::string case_file;
   icetraj::io::CampaignOptions opt;
   std::int64_t samples = 0;
-  std::uint64_t seed = 0;
+  std::string seed_text;
   std::string out;
   app.add_option("case", case_file, "case file (YAML, see CASES.md)")->required();
   auto* o_samples = app.add_option("--samples", samples, "number of Monte Carlo samples (overrides monte_carlo.samples)")
                         ->check(CLI::PositiveNumber);
-  auto* o_seed = app.add_option("--seed", seed, "random seed (overrides monte_carlo.seed)");
-  app.add_option("--threads", opt.threads, "OpenMP threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  auto* o_seed = app.add_option("--seed", seed_text, "random seed, 0 .. 2^64-1 (overrides monte_carlo.seed)");
+  app.add_option("--threads", opt.threads, "OpenMP threads (default: all cores)")->check(CLI::Range(0, 4096));
   auto* o_out = app.add_option("--out", out, "output directory (overrides output.dir)");
   app.add_flag("--quiet", opt.quiet, "no progress on stderr");
   app.add_flag("!--no-plots", opt.plots, "do not run icetraj-plot after the run");
   app.add_option("--batch-size", opt.batch_size, "lanes per thread")->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
+  app.add_flag("--resume", opt.resume,
+               "complete the interrupted campaign in the output directory (same case and seed): kept samples "
+               "stay, outputs equal an uninterrupted run");
+  app.footer(icetraj::io::MpiEnvironment::compiled()
+                 ? "Distributed: mpirun -np N icetraj-batch CASE.yaml shares the samples among N processes; rank 0 writes."
+                 : "This build has no MPI support (configure with -DICETRAJ_ENABLE_MPI=ON for mpirun).");
+  if (!icetraj::io::MpiEnvironment::compiled() && icetraj::io::MpiEnvironment::launcherSize() > 1) {
+    if (icetraj::io::MpiEnvironment::launcherRank() == 0)
+      std::fprintf(stderr, "icetraj-batch: error: launched as %d processes, but this build has no MPI support: each "
+                   "would run the whole campaign into the same files (configure with -DICETRAJ_ENABLE_MPI=ON)\n",
+                   icetraj::io::MpiEnvironment::launcherSize());
+    return 2;
+  }
+  try {
+    app.parse(argc, argv);
+    if (*o_seed) {
+      // CLI11 would wrap "-5" to 2^64 - 5; a seed is written as a plain non-negative integer.
+      const bool digits = !seed_text.empty() && seed_text.find_first_not_of("0123456789") == std::string::npos;
+      errno = 0;
+      const unsigned long long v = digits ? std::strtoull(seed_text.c_str(), nullptr, 10) : 0;
+      if (!digits || errno == ERANGE)
+        throw CLI::ValidationError("--seed", "expected an integer from 0 to 18446744073709551615, got \"" + seed_text + "\"");
+      opt.seed = v;
+    }
+  } catch (const CLI::ParseError& e) {
+    return mpi.rank() == 0 ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 2);
+  }
   if (*o_samples) opt.samples = samples;
-  if (*o_seed) opt.seed = seed;
   if (*o_out) opt.out_dir = out;
+  if (mpi.rank() != 0) opt.quiet = true;
   try {
     const icetraj::io::Case c = icetraj::io::loadCase(case_file);
     const icetraj::io::CampaignResult r = icetraj::io::runCampaign(c, opt);
-    report(c, r, opt.out_dir.value_or(c.output.dir));
+    if (mpi.rank() == 0) report(c, r, opt.out_dir.value_or(c.output.dir));
     return 0;
   } catch (const icetraj::InputError& e) {
-    std::fprintf(stderr, "icetraj-batch: error: %s\n", e.what());
+    // Every rank refuses the same input; one message is enough.
+    if (mpi.rank() == 0) std::fprintf(stderr, "icetraj-batch: error: %s\n", e.what());
     return 2;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "icetraj-batch: error: %s\n", e.what());
+    std::fprintf(stderr, "icetraj-batch: error%s: %s\n",
+                 mpi.size() > 1 ? (" (rank " + std::to_string(mpi.rank()) + ")").c_str() : "", e.what());
+    mpi.abortAll(1);  // the other ranks may wait for this one
     return 1;
   }
 }

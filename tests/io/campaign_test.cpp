@@ -3,8 +3,15 @@
 // closed forms, the eq 6.1 damping scaling, and a failing lane that leaves the others alone.
 #include "io/campaign.hpp"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <chrono>
+#include <map>
+#include <thread>
 
 #include <algorithm>
 #include <cmath>
@@ -17,7 +24,9 @@
 #include <vector>
 
 #include "io/case_file.hpp"
+#include "io/outputs.hpp"
 #include "io/sampling.hpp"
+#include "io/tally.hpp"
 #include "kernel/batch.hpp"
 #include "kernel/flowfield.hpp"
 #include "kernel/integrator.hpp"
@@ -543,6 +552,550 @@ TEST(FailedLane, NonFiniteLaneFailsAndTheBatchGoesOn) {
     EXPECT_EQ(failed, 9);
     EXPECT_EQ(b.activeCount(), 0u);
   }
+}
+
+// ---- sampling designs through the driver ----------------------------------------------------
+
+namespace {
+/// kSquareMc with another sampling method, sample count and output folder.
+std::string squareMcWith(const std::string& sampling, int samples, const std::string& extra_mc = "") {
+  std::string t = kSquareMc;
+  auto put = [&](const std::string& from, const std::string& to) {
+    const auto k = t.find(from);
+    EXPECT_NE(k, std::string::npos) << from;
+    t.replace(k, from.size(), to);
+  };
+  put("  samples: 400\n", "  samples: " + std::to_string(samples) + "\n  sampling: " + sampling + "\n" + extra_mc);
+  return t;
+}
+
+bool sameRuns(const CampaignResult& a, const CampaignResult& b, const std::string& what) {
+  if (a.samples.size() != b.samples.size()) {
+    ADD_FAILURE() << what << ": " << a.samples.size() << " vs " << b.samples.size() << " samples";
+    return false;
+  }
+  int bad = 0;
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    const auto same = sameSample(a.samples[i], b.samples[i]);
+    if (!same && ++bad <= 3) ADD_FAILURE() << same.message() << " (" << what << ")";
+  }
+  return bad == 0;
+}
+}  // namespace
+
+TEST(CampaignSampling, LhsAndSobolSameWhateverThreadsAndBatchSize) {
+  for (const char* m : {"lhs", "sobol"}) {
+    const Case c = parseCase(squareMcWith(m, 300), "test.yaml");
+    const CampaignResult ref = runCampaign(c, memoryOnly(1, 64));
+    ASSERT_EQ(ref.samples.size(), 300u);
+    EXPECT_TRUE(sameRuns(ref, runCampaign(c, memoryOnly(2, 64)), std::string(m) + " 2 threads"));
+    EXPECT_TRUE(sameRuns(ref, runCampaign(c, memoryOnly(2, 1024)), std::string(m) + " batch 1024"));
+    EXPECT_TRUE(sameRuns(ref, runCampaign(c, memoryOnly(1, 7)), std::string(m) + " batch 7"));
+    // Not the random design's samples.
+    const CampaignResult rnd = runCampaign(parseCase(squareMcWith("random", 300), "test.yaml"), memoryOnly(2, 64));
+    EXPECT_NE(rnd.samples[0].varied, ref.samples[0].varied) << m;
+  }
+}
+
+TEST(CampaignSampling, LhsVariesEveryKeyOnePerStratum) {
+  // Uniform ranges of kSquareMc: each varied key takes one value in each of the N strata.
+  const int n = 500;
+  const Case c = parseCase(squareMcWith("lhs", n), "test.yaml");
+  const CampaignResult r = runCampaign(c, memoryOnly(2, 128));
+  ASSERT_EQ(r.samples.size(), static_cast<std::size_t>(n));
+  const auto& vary = c.monte_carlo->vary;
+  for (std::size_t j = 0; j < vary.size(); ++j) {
+    const double lo = vary[j].dist.params[0], hi = vary[j].dist.params[1];
+    std::vector<int> count(n, 0);
+    for (const auto& s : r.samples) {
+      const double u = (s.varied[j] - lo) / (hi - lo);
+      const int k = std::clamp(static_cast<int>(std::floor(u * n)), 0, n - 1);
+      ++count[k];
+    }
+    // Rounding of lo + (hi - lo) u may move a value across a stratum edge by an ulp at most.
+    int empty = 0;
+    for (int k = 0; k < n; ++k) empty += count[k] == 0;
+    EXPECT_LE(empty, 2) << vary[j].key;
+  }
+}
+
+// ---- failed samples and their reasons -------------------------------------------------------
+
+TEST(CampaignFailures, InvalidSampledInputsFailWithACountedReason) {
+  // A normal draw of the plate length goes negative now and then: those samples fail (before
+  // they start) with a reason, the others run, and summary.json counts the reasons.
+  std::string t = kSquareMc;
+  const std::string from = "    fragment.length:      {uniform: [0.2 ft, 0.5 ft]}\n";
+  t.replace(t.find(from), from.size(), "    fragment.length:      {normal: [0.2 ft, 0.15 ft]}\n");
+  const Case c = parseCase(t, "test.yaml");
+  const fs::path d = freshDir("failed_reasons");
+  CampaignOptions o = memoryOnly(2, 64);
+  o.write_outputs = true;
+  o.out_dir = d.string();
+  const CampaignResult r = runCampaign(c, o);
+  ASSERT_EQ(r.samples.size(), 400u);
+  int bad = 0;
+  for (const auto& s : r.samples) {
+    const bool negative = s.varied[0] <= 0;
+    bad += negative;
+    if (negative) {
+      EXPECT_EQ(s.status, ik::Status::Failed) << "sample " << s.sample;
+      EXPECT_EQ(s.reason, "invalid sampled inputs: fragment.length must be > 0") << "sample " << s.sample;
+    } else {
+      EXPECT_NE(s.status, ik::Status::Failed) << "sample " << s.sample;
+    }
+  }
+  std::printf("normal plate length: %d of 400 samples drawn <= 0, failed\n", bad);
+  ASSERT_GT(bad, 20);  // P(L <= 0) = Phi(-1.33) = 0.09: 37 expected
+  const std::string summary = slurp(d / "summary.json");
+  EXPECT_NE(summary.find("\"failed_reasons\": {\"invalid sampled inputs: fragment.length must be > 0\": " +
+                         std::to_string(bad) + "}"),
+            std::string::npos)
+      << summary.substr(summary.find("\"failed_reasons\""));
+  EXPECT_NE(summary.find("\"failed\": " + std::to_string(bad)), std::string::npos);
+  // samples.csv keeps them, with the reason column, and reads back.
+  const auto rows = readSamplesCsv(d / "samples.csv", r.varied_keys, {"engine_inlet"});
+  ASSERT_EQ(rows.size(), 400u);
+  for (const auto& s : rows) {
+    if (s.status == ik::Status::Failed) {
+      EXPECT_EQ(s.reason, "invalid sampled inputs: fragment.length must be > 0");
+    }
+  }
+}
+
+// ---- adaptive stopping ----------------------------------------------------------------------
+
+namespace {
+// Vacuum: y at the plane is y0 - g t^2 / 2 with y0 ~ U(0, 2 m); the strip is hit with p = 0.3.
+std::string stripMc(int samples, const std::string& sampling, const std::string& stop_when, int trajectories = 3) {
+  return R"yaml(units: si
+model: 3dof
+flowfield: {type: uniform, velocity: [0, 0, 0]}
+gravity: [0, -9.80665, 0]
+fragment: {shape: square_plate, length: 0.1, thickness: 0.01}
+aero: {model: none}
+release: {position: [0, 0, 0], velocity: [20, 0, 0]}
+integration: {dt: 5e-3, t_max: 2}
+stop: {plane: {axis: x, at: 10}}
+targets:
+  - name: strip
+    circle: {center: [10, 0.3, 0], diameter: 0.6}
+  - name: high
+    circle: {center: [10, 1.2, 0], diameter: 0.4}
+monte_carlo:
+  samples: )yaml" +
+         std::to_string(samples) + "\n  seed: 5\n  sampling: " + sampling + "\n" + stop_when + R"yaml(  vary:
+    release.position[1]: {uniform: [0, 2]}
+    release.velocity[0]: {uniform: [19, 21]}
+output: {trajectories: )yaml" +
+         std::to_string(trajectories) + R"yaml(, footprint_bins: 0.1, plots: false}
+)yaml";
+}
+
+/// The first chunk boundary of `full` at which the Wilson half-width of target k is below h.
+std::int64_t firstStop(const CampaignResult& full, std::size_t k, double h, std::int64_t chunk, std::int64_t min_n = 0) {
+  std::int64_t hits = 0;
+  const auto n = static_cast<std::int64_t>(full.samples.size());
+  for (std::int64_t i = 0; i < n; ++i) {
+    hits += full.samples[static_cast<std::size_t>(i)].hits[k];
+    const std::int64_t b = i + 1;
+    if ((b % chunk == 0 || b == n) && b >= min_n && wilsonHalfWidth(hits, b) < h) return b;
+  }
+  return n;
+}
+}  // namespace
+
+TEST(CampaignStopWhen, StopsAtTheFirstChunkBoundaryWhereTheIntervalIsNarrow) {
+  const int n = 20000;
+  const std::int64_t chunk = chunkSize(n);
+  ASSERT_EQ(chunk, 1251);
+  const CampaignResult full = runCampaign(parseCase(stripMc(n, "random", ""), "t.yaml"), memoryOnly(2, 256));
+  ASSERT_EQ(full.samples.size(), static_cast<std::size_t>(n));
+  EXPECT_FALSE(full.stopped_early);
+  // p = 0.3: a half-width of 0.01 needs about 1.96^2 0.21 / 0.01^2 = 8067 samples.
+  const std::int64_t expect = firstStop(full, 0, 0.01, chunk);
+  std::printf("stop_when strip 0.01: the full run's prefix first qualifies at %lld samples\n", (long long)expect);
+  ASSERT_GT(expect, 5 * chunk);
+  ASSERT_LT(expect, n);
+  const Case c = parseCase(stripMc(n, "random", "  stop_when: {target: strip, ci_halfwidth: 0.01}\n"), "t.yaml");
+  for (const auto& [threads, batch] : {std::pair{1, 64}, std::pair{2, 256}, std::pair{2, 4096}}) {
+    const CampaignResult r = runCampaign(c, memoryOnly(threads, static_cast<std::size_t>(batch)));
+    EXPECT_TRUE(r.stopped_early);
+    ASSERT_EQ(static_cast<std::int64_t>(r.samples.size()), expect) << threads << " threads, batch " << batch;
+    for (std::size_t i = 0; i < r.samples.size(); ++i)
+      ASSERT_TRUE(sameSample(r.samples[i], full.samples[i])) << "sample " << i;
+    EXPECT_LT(r.stop_ci_halfwidth, 0.01);
+    EXPECT_EQ(r.samples_requested, n);
+  }
+  // min_samples holds it back; another target with its own probability stops elsewhere.
+  const Case late = parseCase(
+      stripMc(n, "random", "  stop_when: {target: strip, ci_halfwidth: 0.01, min_samples: 12000}\n"), "t.yaml");
+  const CampaignResult rl = runCampaign(late, memoryOnly(2, 256));
+  EXPECT_EQ(static_cast<std::int64_t>(rl.samples.size()), firstStop(full, 0, 0.01, chunk, 12000));
+  EXPECT_GE(rl.samples.size(), 12000u);
+  const Case high = parseCase(stripMc(n, "random", "  stop_when: {target: high, ci_halfwidth: 0.01}\n"), "t.yaml");
+  EXPECT_EQ(static_cast<std::int64_t>(runCampaign(high, memoryOnly(2, 256)).samples.size()), firstStop(full, 1, 0.01, chunk));
+  // Never met: all samples, not stopped early.
+  const Case never = parseCase(stripMc(n, "random", "  stop_when: {target: strip, ci_halfwidth: 0.001}\n"), "t.yaml");
+  const CampaignResult rn = runCampaign(never, memoryOnly(2, 256));
+  EXPECT_EQ(rn.samples.size(), static_cast<std::size_t>(n));
+  EXPECT_FALSE(rn.stopped_early);
+}
+
+TEST(CampaignStopWhen, SummarySaysItStoppedEarlyAndWhere) {
+  const int n = 20000;
+  const Case c = parseCase(stripMc(n, "sobol", "  stop_when: {target: strip, ci_halfwidth: 0.01}\n"), "t.yaml");
+  const fs::path d = freshDir("stop_summary");
+  CampaignOptions o = memoryOnly(2, 256);
+  o.write_outputs = true;
+  o.out_dir = d.string();
+  const CampaignResult r = runCampaign(c, o);
+  ASSERT_TRUE(r.stopped_early);
+  const std::string rows = std::to_string(r.samples.size());
+  const std::string summary = slurp(d / "summary.json");
+  EXPECT_NE(summary.find("\"stopped_early\": true"), std::string::npos);
+  EXPECT_NE(summary.find("\"samples\": " + rows + ","), std::string::npos);
+  EXPECT_NE(summary.find("\"samples_requested\": 20000,"), std::string::npos);
+  EXPECT_NE(summary.find("\"samples_at_stop\": " + rows + "}"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"stop_when\": {\"target\": \"strip\", \"ci_halfwidth\": 0.01"), std::string::npos);
+  const std::string csv = slurp(d / "samples.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(r.samples.size()) + 1);
+  const std::string ck = slurp(d / "checkpoint.json");
+  EXPECT_NE(ck.find("\"samples_done\": " + rows + ","), std::string::npos) << ck;
+  EXPECT_NE(ck.find("\"complete\": true"), std::string::npos);
+  EXPECT_NE(ck.find("\"stopped_early\": true"), std::string::npos);
+  // Without stop_when: "stopped_early": false, "stop_when": null.
+  const fs::path d2 = freshDir("stop_summary_none");
+  o.out_dir = d2.string();
+  runCampaign(parseCase(stripMc(300, "sobol", ""), "t.yaml"), o);
+  const std::string s2 = slurp(d2 / "summary.json");
+  EXPECT_NE(s2.find("\"stopped_early\": false,\n  \"stop_when\": null\n}"), std::string::npos) << s2;
+}
+
+TEST(CampaignStopWhen, CaseFileChecksTheKeys) {
+  auto error = [](const std::string& stop) {
+    try {
+      parseCase(stripMc(100, "random", stop), "t.yaml");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_NE(error("  stop_when: {target: inlet, ci_halfwidth: 0.01}\n").find("no target is named \"inlet\" (targets: strip, high)"),
+            std::string::npos);
+  EXPECT_NE(error("  stop_when: {target: strip, ci_halfwidth: 0}\n").find("monte_carlo.stop_when.ci_halfwidth"),
+            std::string::npos);
+  EXPECT_NE(error("  stop_when: {target: strip, ci_halfwidth: 0.7}\n").find("(0, 0.5]"), std::string::npos);
+  EXPECT_NE(error("  stop_when: {target: strip}\n").find("monte_carlo.stop_when.ci_halfwidth: required key is missing"),
+            std::string::npos);
+  EXPECT_NE(error("  stop_when: {target: strip, ci_halfwidth: 0.01, ci: 2}\n").find("unknown key"), std::string::npos);
+  EXPECT_NE(error("  stop_when: {target: strip, ci_halfwidth: 0.01, min_samples: -1}\n").find("min_samples"),
+            std::string::npos);
+  const Case c = parseCase(stripMc(100, "random", "  stop_when: {target: high, ci_halfwidth: 0.02, min_samples: 50}\n"), "t.yaml");
+  ASSERT_TRUE(c.monte_carlo->stop_when);
+  EXPECT_EQ(c.monte_carlo->stop_when->target, "high");
+  EXPECT_EQ(c.monte_carlo->stop_when->ci_halfwidth, 0.02);
+  EXPECT_EQ(c.monte_carlo->stop_when->min_samples, 50);
+  EXPECT_NE(caseToJson(c).find("\"stop_when\": {"), std::string::npos);
+}
+
+// ---- --resume -------------------------------------------------------------------------------
+
+namespace {
+
+/// The text of every output file of a campaign folder (relative path -> content), with
+/// summary.json's wall time, rate and output.dir lines taken out.
+std::map<std::string, std::string> outputsOf(const fs::path& d) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(d)) {
+    if (!e.is_regular_file()) continue;
+    std::string text = slurp(e.path());
+    const std::string rel = fs::relative(e.path(), d).string();
+    if (rel == "summary.json") {
+      std::string kept;
+      std::size_t pos = 0;
+      while (pos < text.size()) {
+        const std::size_t nl = std::min(text.find('\n', pos), text.size());
+        const std::string line = text.substr(pos, nl - pos);
+        // The run's wall time and rate differ, and so does output.dir in the case echo (the two
+        // runs compared write to two folders).
+        if (line.find("\"wall_time_s\"") == std::string::npos && line.find("\"samples_per_second\"") == std::string::npos &&
+            line.find("\"dir\": ") == std::string::npos)
+          kept += line + "\n";
+        pos = nl + 1;
+      }
+      text = kept;
+    }
+    out[rel] = text;
+  }
+  return out;
+}
+
+void expectSameOutputs(const fs::path& a, const fs::path& b) {
+  const auto oa = outputsOf(a), ob = outputsOf(b);
+  std::vector<std::string> na, nb;
+  for (const auto& [k, v] : oa) na.push_back(k);
+  for (const auto& [k, v] : ob) nb.push_back(k);
+  EXPECT_EQ(na, nb) << "the folders hold different files";
+  for (const auto& [k, v] : oa) {
+    const auto it = ob.find(k);
+    if (it == ob.end()) continue;
+    EXPECT_TRUE(v == it->second) << k << " differs between " << a << " and " << b;
+  }
+}
+
+/// Cuts samples.csv after `rows` rows plus part of the next, as an interruption would leave it,
+/// and removes what the end of a run writes.
+void interrupt(const fs::path& d, std::int64_t rows, std::int64_t checkpoint_rows) {
+  const std::string csv = slurp(d / "samples.csv");
+  std::size_t pos = csv.find('\n');
+  for (std::int64_t k = 0; k < rows; ++k) pos = csv.find('\n', pos + 1);
+  ASSERT_NE(pos, std::string::npos);
+  {
+    std::ofstream o(d / "samples.csv", std::ios::binary | std::ios::trunc);
+    o << csv.substr(0, pos + 1 + 17);  // and 17 characters of the next row
+  }
+  fs::remove(d / "summary.json");
+  fs::remove(d / "footprint.csv");
+  fs::remove_all(d / "trajectories");
+  // What a kill in the middle of an atomic write leaves behind (resume clears it).
+  std::ofstream(d / "checkpoint.json.tmp.4242") << "{\"program\": \"icet";
+  std::string ck = slurp(d / "checkpoint.json");
+  const std::string key = "\"samples_done\": ";
+  const std::size_t k = ck.find(key), e = ck.find(',', k);
+  ck.replace(k, e - k, key + std::to_string(checkpoint_rows));
+  const std::size_t c = ck.find("\"complete\": true");
+  if (c != std::string::npos) ck.replace(c, 16, "\"complete\": false");
+  std::ofstream(d / "checkpoint.json", std::ios::binary | std::ios::trunc) << ck;
+}
+
+CampaignOptions writing(const fs::path& d, int threads, std::size_t batch) {
+  CampaignOptions o = memoryOnly(threads, batch);
+  o.write_outputs = true;
+  o.out_dir = d.string();
+  return o;
+}
+
+std::string inputErrorOf(const Case& c, const CampaignOptions& o) {
+  try {
+    runCampaign(c, o);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+TEST(CampaignResume, CompletesAnInterruptedRunWithTheSameOutputs) {
+  for (const char* sampling : {"random", "lhs", "sobol"}) {
+    SCOPED_TRACE(sampling);
+    const Case c = parseCase(stripMc(3000, sampling, "", 5), "t.yaml");
+    const std::int64_t chunk = chunkSize(3000);
+    const fs::path ref = freshDir(std::string("resume_ref_") + sampling), cut = freshDir(std::string("resume_cut_") + sampling);
+    runCampaign(c, writing(ref, 2, 128));
+    ASSERT_TRUE(fs::exists(ref / "checkpoint.json"));
+    // Interrupted mid-chunk (after the first 3 trajectories' samples, before the 5th's), and at
+    // a chunk edge; resumed with other threads and batch sizes.
+    for (const std::int64_t rows : {std::int64_t{3}, 2 * chunk + 17, 3 * chunk}) {
+      runCampaign(c, writing(cut, 1, 64));
+      interrupt(cut, rows, std::max<std::int64_t>(0, rows - 5));
+      CampaignOptions o = writing(cut, 2, rows % 2 ? 1000 : 33);  // summary.json reports the thread count
+      o.resume = true;
+      const CampaignResult r = runCampaign(c, o);
+      EXPECT_EQ(r.resumed_from, rows);
+      EXPECT_EQ(r.samples.size(), 3000u);
+      expectSameOutputs(ref, cut);
+    }
+    // Resuming a finished campaign changes nothing.
+    CampaignOptions o = writing(cut, 2, 64);
+    o.resume = true;
+    EXPECT_EQ(runCampaign(c, o).resumed_from, 3000);
+    expectSameOutputs(ref, cut);
+  }
+}
+
+TEST(CampaignResume, WithAdaptiveStoppingStopsWhereTheUninterruptedRunStops) {
+  const Case c = parseCase(stripMc(20000, "lhs", "  stop_when: {target: strip, ci_halfwidth: 0.01}\n", 4), "t.yaml");
+  const fs::path ref = freshDir("resume_stop_ref"), cut = freshDir("resume_stop_cut");
+  const CampaignResult full = runCampaign(c, writing(ref, 2, 256));
+  ASSERT_TRUE(full.stopped_early);
+  const auto stop = static_cast<std::int64_t>(full.samples.size());
+  const std::int64_t chunk = chunkSize(20000);
+  for (const std::int64_t rows : {chunk + 5, stop - chunk, stop}) {
+    runCampaign(c, writing(cut, 1, 64));
+    interrupt(cut, rows, rows);
+    CampaignOptions o = writing(cut, 2, 512);
+    o.resume = true;
+    const CampaignResult r = runCampaign(c, o);
+    EXPECT_TRUE(r.stopped_early);
+    EXPECT_EQ(static_cast<std::int64_t>(r.samples.size()), stop);
+    expectSameOutputs(ref, cut);
+  }
+}
+
+TEST(CampaignResume, RefusesAnotherCaseSeedOrSampleCount) {
+  const Case c = parseCase(stripMc(1000, "random", "", 2), "t.yaml");
+  const fs::path d = freshDir("resume_refuse");
+  runCampaign(c, writing(d, 2, 64));
+  interrupt(d, 400, 400);
+  CampaignOptions o = writing(d, 2, 64);
+  o.resume = true;
+  o.seed = 6;
+  std::string e = inputErrorOf(c, o);
+  EXPECT_NE(e.find("it was started with seed 5, this run has seed 6 (pass --seed 5)"), std::string::npos) << e;
+  o.seed.reset();
+  o.samples = 2000;
+  e = inputErrorOf(c, o);
+  EXPECT_NE(e.find("it was started for 1000 samples, this run asks for 2000"), std::string::npos) << e;
+  o.samples.reset();
+  std::string other = stripMc(1000, "random", "", 2);
+  other.replace(other.find("thickness: 0.01"), 15, "thickness: 0.02");
+  e = inputErrorOf(parseCase(other, "t.yaml"), o);
+  EXPECT_NE(e.find("the case differs from the one that started it"), std::string::npos) << e;
+  e = inputErrorOf(parseCase(stripMc(1000, "sobol", "", 2), "t.yaml"), o);
+  EXPECT_NE(e.find("it was started with sampling random, this case says sobol"), std::string::npos) << e;
+  // The refusals left the folder alone: the same case still resumes.
+  EXPECT_EQ(runCampaign(c, o).resumed_from, 400);
+  // samples.csv without a checkpoint: nothing says what wrote it.
+  fs::remove(d / "checkpoint.json");
+  e = inputErrorOf(c, o);
+  EXPECT_NE(e.find("has samples.csv but no checkpoint.json"), std::string::npos) << e;
+  // Nothing at all: a fresh start.
+  fs::remove_all(d);
+  EXPECT_EQ(runCampaign(c, o).resumed_from, 0);
+  EXPECT_TRUE(fs::exists(d / "summary.json"));
+  // A kept row that does not recompute the same (an edited file) is caught on the trajectories'
+  // samples, which resume recomputes.
+  interrupt(d, 500, 500);
+  std::string csv = slurp(d / "samples.csv");
+  const std::size_t row1 = csv.find(",crossed,", csv.find("\n1,"));
+  csv.replace(row1, 9, ",timeout,");  // sample 1's status
+  std::ofstream(d / "samples.csv", std::ios::binary | std::ios::trunc) << csv;
+  try {
+    runCampaign(c, o);
+    ADD_FAILURE() << "an edited samples.csv was resumed";
+  } catch (const Error& err) {
+    EXPECT_NE(std::string(err.what()).find("sample 1 computes differently from its row in samples.csv"), std::string::npos)
+        << err.what();
+  }
+}
+
+// ---- a real run, killed and resumed ---------------------------------------------------------
+
+namespace {
+
+const std::string kBatchExe = std::string(ICETRAJ_BINARY_DIR) + "/tools/icetraj-batch";
+
+/// Starts icetraj-batch with `args`, its stdout and stderr into `log`.
+pid_t spawnBatch(const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<std::string> argv_s{kBatchExe};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+    }
+    std::vector<char*> argv;
+    for (auto& a : argv_s) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(kBatchExe.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+/// Waits for the process: its exit code, or -signal.
+int waitFor(pid_t pid) {
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -WTERMSIG(st);
+}
+
+int runBatch(const std::vector<std::string>& args, const fs::path& log) { return waitFor(spawnBatch(args, log)); }
+
+std::int64_t csvRows(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return std::max<std::int64_t>(0, std::count(text.begin(), text.end(), '\n') - 1);
+}
+
+}  // namespace
+
+TEST(CampaignResume, KilledRunResumedByTheProgramEqualsAnUninterruptedRun) {
+  if (!fs::exists(kBatchExe)) GTEST_SKIP() << kBatchExe << " is not built";
+  const fs::path base = freshDir("kill");
+  const int n = 6000;
+  const std::int64_t chunk = chunkSize(n);
+  const fs::path yaml = base / "case.yaml";
+  std::ofstream(yaml) << squareMcWith("lhs", n);
+  const fs::path ref = base / "ref", cut = base / "cut";
+  const std::vector<std::string> common{yaml.string(), "--no-plots", "--threads", "2"};
+  auto args = [&](const fs::path& out, std::vector<std::string> more) {
+    std::vector<std::string> a = common;
+    a.push_back("--out");
+    a.push_back(out.string());
+    a.insert(a.end(), more.begin(), more.end());
+    return a;
+  };
+  ASSERT_EQ(runBatch(args(ref, {"--quiet"}), base / "ref.log"), 0) << slurp(base / "ref.log");
+
+  // Kill it with SIGKILL once a few chunks are on disk (it cannot clean up: the worst case).
+  const pid_t pid = spawnBatch(args(cut, {"--quiet"}), base / "cut.log");
+  std::int64_t rows = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  int status = 0;
+  bool exited = false;
+  while ((rows = csvRows(cut / "samples.csv")) < 2 * chunk) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
+    ASSERT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(120)) << "no rows appeared";
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_FALSE(exited) << "the run finished before it could be killed (" << rows << " rows)";
+  ::kill(pid, SIGKILL);
+  EXPECT_EQ(waitFor(pid), -SIGKILL);
+  rows = csvRows(cut / "samples.csv");
+  std::printf("killed icetraj-batch with %lld of %d rows in samples.csv\n", (long long)rows, n);
+  ASSERT_LT(rows, n);
+  ASSERT_TRUE(fs::exists(cut / "checkpoint.json"));
+  EXPECT_FALSE(fs::exists(cut / "summary.json"));
+
+  // Another seed or another case is refused, with exit code 2, and leaves the folder alone.
+  EXPECT_EQ(runBatch(args(cut, {"--quiet", "--resume", "--seed", "99"}), base / "seed.log"), 2);
+  EXPECT_NE(slurp(base / "seed.log").find("cannot resume"), std::string::npos) << slurp(base / "seed.log");
+  EXPECT_EQ(runBatch(args(cut, {"--quiet", "--resume", "--samples", "7000"}), base / "samples.log"), 2);
+  EXPECT_GE(csvRows(cut / "samples.csv"), rows - 1);
+
+  // --resume completes it; every output equals the uninterrupted run's.
+  ASSERT_EQ(runBatch(args(cut, {"--resume"}), base / "resume.log"), 0) << slurp(base / "resume.log");
+  EXPECT_NE(slurp(base / "resume.log").find("resumed: "), std::string::npos) << slurp(base / "resume.log");
+  expectSameOutputs(ref, cut);
+  fs::remove_all(base);
+}
+
+// ---- progress on stderr ---------------------------------------------------------------------
+
+TEST(CampaignProgress, LinesOnAPipeAndSilenceWithQuiet) {
+  if (!fs::exists(kBatchExe)) GTEST_SKIP() << kBatchExe << " is not built";
+  const fs::path base = freshDir("progress");
+  const fs::path yaml = base / "case.yaml";
+  std::ofstream(yaml) << stripMc(2000, "random", "  stop_when: {target: strip, ci_halfwidth: 0.06}\n");
+  // Not a terminal here: plain lines ("icetraj: done/total samples, rate, ETA"), the last with
+  // the stop; stdout has the report.
+  ASSERT_EQ(runBatch({yaml.string(), "--no-plots", "--out", (base / "a").string()}, base / "a.log"), 0);
+  const std::string a = slurp(base / "a.log");
+  EXPECT_NE(a.find("icetraj: 256/2000 samples, "), std::string::npos) << a;
+  EXPECT_NE(a.find(" samples/s, ETA 0 s; stopped early: strip 95% half-width"), std::string::npos) << a;
+  EXPECT_NE(a.find("stopped early at 256 of 2000 samples"), std::string::npos) << a;
+  EXPECT_EQ(a.find('\r'), std::string::npos) << "a terminal bar on a pipe";
+  ASSERT_EQ(runBatch({yaml.string(), "--no-plots", "--quiet", "--out", (base / "b").string()}, base / "b.log"), 0);
+  EXPECT_EQ(slurp(base / "b.log").find("icetraj:"), std::string::npos) << slurp(base / "b.log");
+  fs::remove_all(base);
 }
 
 }  // namespace icetraj::io

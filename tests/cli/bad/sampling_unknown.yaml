@@ -1,7 +1,7 @@
-# A sampling method the parser knows but the program does not run yet.
-# expect: monte_carlo.sampling: "lhs" is not implemented
-# expect: sampling_not_implemented.yaml
-# expect-todo: sampling_not_implemented.yaml:33
+# An unknown sampling method.
+# expect: monte_carlo.sampling
+# expect: halton
+# expect: sampling_unknown.yaml:33
 schema: 1
 name: broken case for the CLI tests
 units: us
@@ -30,7 +30,7 @@ stop:
   plane: {axis: x, at: 15 ft}
 monte_carlo:
   samples: 10
-  sampling: lhs
+  sampling: halton
 output:
   dir: out/cli_bad
   trajectories: 1

@@ -1,0 +1,304 @@
+// Point location and interpolation on a generated mixed mesh (issue 3, "Benchmarks"): ns per
+// locate-and-interpolate query for
+//   (a) the neighbour walk, particles moving along straight lines (step = Arg/100 of a cell),
+//   (b) cold BVH queries, rtcPointQuery (Arg 0) and the zero-length rtcOccluded1 ray (Arg 1),
+//   (c) brute force over all cells (the thesis' search; a few points per iteration),
+// the 6-DOF kernel's ns per particle-step in the mesh flowfield versus a uniform one, the misses
+// against the brute-force reference (adversarial points, boundary-layer cells of aspect ratio
+// 1000, just outside), and the memory per cell of the mesh and the BVH.
+//
+// The mesh: a unit cube of n^3 hexahedra with interior nodes jittered by up to 0.15 of the spacing
+// (n = 60 by default; ICETRAJ_MESH_BENCH_N, ICETRAJ_MESH_BENCH_JITTER change them), cut by x-slab
+// into hexahedra, pyramids, wedges and tetrahedra: 1,029,600 cells at n = 60.
+// One thread. Run: build-mesh/bench/mesh_bench --benchmark_repetitions=3
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "kernel/integrator.hpp"
+#include "mesh/block_mesh.hpp"
+#include "mesh/cell_locator.hpp"
+#include "mesh/mesh_flow.hpp"
+
+namespace ik = icetraj::kernel;
+namespace im = icetraj::mesh;
+
+namespace {
+
+const double kA[3] = {3.0, 0.5, -0.2};
+const double kG[3][3] = {{0.5, -0.2, 0.1}, {0.3, 0.1, -0.4}, {-0.1, 0.2, 0.05}};
+
+struct Fixture {
+  int n = 60;
+  std::shared_ptr<const im::UnstructuredMesh> mesh;
+  std::unique_ptr<im::MeshFlowField> flow;
+  double build_mesh_s = 0, build_bvh_s = 0;
+  std::vector<im::Vec3> points;  // random points in the cube
+};
+
+Fixture& fixture() {
+  static Fixture f = [] {
+    Fixture x;
+    if (const char* e = std::getenv("ICETRAJ_MESH_BENCH_N")) x.n = std::max(2, std::atoi(e));
+    im::BlockSpec s;
+    s.nx = s.ny = s.nz = x.n;
+    s.jitter = 0.15;
+    if (const char* e = std::getenv("ICETRAJ_MESH_BENCH_JITTER")) s.jitter = std::atof(e);
+    s.seed = 2005;
+    const auto t0 = std::chrono::steady_clock::now();
+    im::RawMesh raw = im::blockMesh(s);
+    im::addLinearField(raw, "U", 3, kA, kG, false);
+    x.mesh = std::make_shared<const im::UnstructuredMesh>(im::buildMesh(raw));
+    const auto t1 = std::chrono::steady_clock::now();
+    x.flow = std::make_unique<im::MeshFlowField>(x.mesh);
+    const auto t2 = std::chrono::steady_clock::now();
+    x.build_mesh_s = std::chrono::duration<double>(t1 - t0).count();
+    x.build_bvh_s = std::chrono::duration<double>(t2 - t1).count();
+    std::mt19937_64 rng(1);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    x.points.resize(1 << 16);
+    for (auto& p : x.points) p = {U(rng), U(rng), U(rng)};
+    return x;
+  }();
+  return f;
+}
+
+void meshCounters(benchmark::State& st) {
+  const Fixture& f = fixture();
+  const double cells = f.mesh->cellCount();
+  st.counters["cells"] = cells;
+  st.counters["mesh_B_per_cell"] = double(f.mesh->memoryBytes()) / cells;
+  st.counters["bvh_B_per_cell"] = double(f.flow->locator().bvhBytes()) / cells;
+  st.counters["total_B_per_cell"] = double(f.mesh->memoryBytes() + f.flow->locator().bvhBytes()) / cells;
+}
+
+void perQuery(benchmark::State& st, double queries) {
+  st.SetItemsProcessed(std::int64_t(queries));
+  st.counters["ns_per_query"] =
+      benchmark::Counter(queries * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+/// Interpolated velocity at a located point (what MeshFlowField::sample does).
+double interpolate(const im::UnstructuredMesh& m, const im::Location& L) {
+  if (L.status != im::LocateStatus::Inside) return 0;
+  const std::int32_t* nd = m.cellNodes(L.cell);
+  double u = 0, v = 0, w = 0;
+  for (int k = 0; k < L.nodes; ++k)
+    u += L.weights[k] * m.u()[nd[k]], v += L.weights[k] * m.v()[nd[k]], w += L.weights[k] * m.w()[nd[k]];
+  return u + v + w;
+}
+
+// (a) The walk: particles on straight lines through the cube (reflected at its faces), sampled
+// in tiles of 128 lanes through MeshFlowField::sample with their cell hints, as the integrator
+// does once per RK4 stage. Args: step in % of the cell size; 0 = 4096 particles scattered over
+// the whole mesh in random directions (the worst case for the caches), 1 = a stream of 1024
+// released in a 0.05-wide cube flying roughly along +x (fragments shed from one place).
+void BM_WalkTrajectories(benchmark::State& st) {
+  const Fixture& f = fixture();
+  const double h = 1.0 / f.n, step = h * double(st.range(0)) / 100.0;
+  const bool stream = st.range(1) == 1;
+  const std::size_t n_lanes = stream ? 1024 : 4096;
+  constexpr std::size_t kTile = 128;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> G(0.0, 1.0);
+  std::vector<double> x(n_lanes), y(n_lanes), z(n_lanes), dx(n_lanes), dy(n_lanes), dz(n_lanes), u(n_lanes), v(n_lanes),
+      w(n_lanes), rho(n_lanes);
+  std::vector<std::uint8_t> act(n_lanes, 1), flag(n_lanes);
+  std::vector<std::int32_t> cell(n_lanes, -1);
+  for (std::size_t i = 0; i < n_lanes; ++i) {
+    x[i] = f.points[i][0], y[i] = f.points[i][1], z[i] = f.points[i][2];
+    double a = G(rng), b = G(rng), c = G(rng);
+    if (stream) {
+      x[i] = 0.1 + 0.05 * x[i], y[i] = 0.475 + 0.05 * y[i], z[i] = 0.475 + 0.05 * z[i];
+      a = 10 + std::fabs(a), b *= 0.5, c *= 0.5;
+    }
+    const double r = std::sqrt(a * a + b * b + c * c);
+    dx[i] = step * a / r, dy[i] = step * b / r, dz[i] = step * c / r;
+  }
+  auto tile = [&](std::size_t i0) {
+    ik::FlowQuery q;
+    q.n = kTile;
+    q.x = x.data() + i0, q.y = y.data() + i0, q.z = z.data() + i0;
+    q.active = act.data() + i0;
+    q.u = u.data() + i0, q.v = v.data() + i0, q.w = w.data() + i0, q.rho = rho.data() + i0;
+    q.cell = cell.data() + i0;
+    q.flag = flag.data() + i0;
+    f.flow->sample(q);
+  };
+  for (std::size_t i0 = 0; i0 < n_lanes; i0 += kTile) tile(i0);  // first location (cold), untimed
+  double queries = 0;
+  std::int64_t bad = 0;
+  for (auto _ : st) {
+    for (std::size_t i = 0; i < n_lanes; ++i) {
+      auto move = [](double& p, double& d) {
+        p += d;
+        if (p < 0) p = -p, d = -d;
+        if (p > 1) p = 2 - p, d = -d;
+      };
+      move(x[i], dx[i]);
+      move(y[i], dy[i]);
+      move(z[i], dz[i]);
+    }
+    for (std::size_t i0 = 0; i0 < n_lanes; i0 += kTile) tile(i0);
+    for (std::size_t i = 0; i < n_lanes; ++i) bad += flag[i] != ik::kFlowOk;
+    queries += n_lanes;
+    benchmark::DoNotOptimize(u.data());
+  }
+  perQuery(st, queries);
+  st.counters["not_ok"] = double(bad);
+  meshCounters(st);
+}
+
+// (b) Cold BVH queries at random points, then the interpolation.
+void BM_ColdBvh(benchmark::State& st) {
+  const Fixture& f = fixture();
+  const auto q = st.range(0) == 0 ? im::CellLocator::BvhQuery::PointQuery : im::CellLocator::BvhQuery::OccludedRay;
+  const im::CellLocator& loc = f.flow->locator();
+  std::size_t i = 0;
+  double queries = 0, sum = 0;
+  std::int64_t miss = 0;
+  for (auto _ : st) {
+    const im::Location L = loc.findBvh(f.points[i++ & (f.points.size() - 1)], q);
+    miss += L.status != im::LocateStatus::Inside;
+    sum += interpolate(*f.mesh, L);
+    queries += 1;
+  }
+  benchmark::DoNotOptimize(sum);
+  perQuery(st, queries);
+  st.counters["misses"] = double(miss);
+  st.counters["build_mesh_s"] = f.build_mesh_s;
+  st.counters["build_bvh_s"] = f.build_bvh_s;
+  meshCounters(st);
+}
+
+// (c) Brute force: every cell's box, then the exact test where the box holds the point.
+void BM_BruteForce(benchmark::State& st) {
+  const Fixture& f = fixture();
+  const im::CellLocator& loc = f.flow->locator();
+  std::size_t i = 0;
+  double queries = 0, sum = 0;
+  for (auto _ : st) {
+    sum += interpolate(*f.mesh, loc.findBruteForce(f.points[i++ & (f.points.size() - 1)]));
+    queries += 1;
+  }
+  benchmark::DoNotOptimize(sum);
+  perQuery(st, queries);
+  st.counters["cells"] = f.mesh->cellCount();
+}
+
+// The 6-DOF kernel (flat_plate_6dof) in the mesh flowfield versus the same field uniform:
+// ns per particle-step (4 flowfield queries each), 1024 lanes, re-armed when they finish.
+void BM_Kernel6Dof(benchmark::State& st) {
+  const Fixture& f = fixture();
+  const bool mesh = st.range(0) == 1;
+  const ik::UniformFlow uniform({kA[0], kA[1], kA[2]});
+  const ik::FlowField& flow = mesh ? static_cast<const ik::FlowField&>(*f.flow) : uniform;
+  ik::IntegratorConfig cfg;
+  cfg.model = ik::Model::Dof6;
+  cfg.aero = ik::AeroModel::FlatPlate6Dof;
+  cfg.dt = 1e-4;
+  cfg.t_max = 10;
+  cfg.gravity = {0, 0, -9.80665};
+  const ik::Integrator integ(cfg, flow);
+  constexpr std::size_t kLanes = 1024;
+  ik::ParticleBatch b(ik::Model::Dof6, kLanes);
+  ik::FragmentParams p;
+  p.mass = 0.05;
+  p.area = 0.01;
+  p.chord = 0.1;
+  p.inertia = {{{4e-5, 0, 0}, {0, 4e-5, 0}, {0, 0, 8e-5}}};
+  p.damping = {1e-4, 1e-4, 1e-4};
+  auto arm = [&](std::size_t i) {
+    ik::FragmentState s;
+    const im::Vec3& q = f.points[i];
+    s.position = {0.1 + 0.3 * q[0], 0.1 + 0.8 * q[1], 0.5 + 0.45 * q[2]};
+    const double a = 3.0 * q[0];
+    s.q = {std::cos(a), std::sin(a) * 0.6, std::sin(a) * 0.8, 0};
+    b.set(i, s, p);
+  };
+  for (std::size_t i = 0; i < kLanes; ++i) arm(i);
+  std::int64_t steps = 0;
+  for (auto _ : st) {
+    integ.step(b);
+    steps += std::int64_t(kLanes);
+    for (std::size_t i = 0; i < kLanes; ++i)
+      if (b.status(i) != ik::Status::Active) arm(i);
+  }
+  st.SetItemsProcessed(steps);
+  st.counters["ns_per_particle_step"] =
+      benchmark::Counter(double(steps) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+// Misses against the brute-force reference: find() (walk from a neighbouring cell, BVH fallback)
+// and both BVH traversals, on a boundary-layer mesh (first layer 1/1000 of the cell width) at
+// vertices, edge midpoints, face centroids, random points in the first layers, and points just
+// outside the hull. A miss is a different answer (inside/outside, or a cell that does not hold
+// the point).
+void BM_MissCount(benchmark::State& st) {
+  im::BlockSpec s;
+  s.nx = s.ny = s.nz = 10;
+  s.jitter = 0.1;
+  s.first_layer = 1.0 / 10 / 1000;
+  const im::UnstructuredMesh m = im::buildMesh(im::blockMesh(s), im::MeshOptions{{}, "", 1, 1, 1, {}, {}});
+  const im::CellLocator loc(m);
+  std::vector<im::Vec3> pts;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (std::int32_t n = 0; n < m.nodeCount(); ++n) pts.push_back(m.node(n));
+  for (std::int32_t c = 0; c < m.cellCount(); ++c)
+    for (int fc = 0; fc < m.faceCount(c); ++fc) {
+      std::int32_t fn[4];
+      const int k = m.faceNodes(c, fc, fn);
+      im::Vec3 g{0, 0, 0};
+      for (int i = 0; i < k; ++i)
+        for (int a = 0; a < 3; ++a) g[a] += m.node(fn[i])[a] / k;
+      const im::Vec3 e0 = m.node(fn[0]), e1 = m.node(fn[1]);
+      pts.push_back(g);
+      pts.push_back({0.5 * (e0[0] + e1[0]), 0.5 * (e0[1] + e1[1]), 0.5 * (e0[2] + e1[2])});
+      if (im::UnstructuredMesh::isBoundary(m.neighbour(c, fc))) {
+        for (auto& x : g) x = x < 1e-12 ? -1e-9 : (x > 1 - 1e-12 ? 1 + 1e-9 : x);
+        pts.push_back(g);
+      }
+    }
+  for (int i = 0; i < 10000; ++i) pts.push_back({U(rng), U(rng), std::pow(10.0, -7 + 5 * U(rng))});
+  std::int64_t miss_find = 0, miss_pq = 0, miss_ray = 0, inside = 0;
+  auto same = [&](const im::Location& a, const im::Location& ref, const im::Vec3& p) {
+    if (a.status != ref.status) return false;
+    return a.status != im::LocateStatus::Inside || a.cell == ref.cell ||
+           loc.testCell(a.cell, p).status == im::LocateStatus::Inside;
+  };
+  for (auto _ : st) {
+    miss_find = miss_pq = miss_ray = inside = 0;
+    for (const im::Vec3& p : pts) {
+      const im::Location ref = loc.findBruteForce(p);
+      inside += ref.status == im::LocateStatus::Inside;
+      const std::int32_t start = ref.status == im::LocateStatus::Inside ? ref.cell : loc.nearestCell(p);
+      const std::int32_t hint = m.neighbour(start, 0) >= 0 ? m.neighbour(start, 0) : start;
+      miss_find += !same(loc.find(p, hint), ref, p);
+      miss_pq += !same(loc.findBvh(p, im::CellLocator::BvhQuery::PointQuery), ref, p);
+      miss_ray += !same(loc.findBvh(p, im::CellLocator::BvhQuery::OccludedRay), ref, p);
+    }
+  }
+  st.counters["points"] = double(pts.size());
+  st.counters["inside"] = double(inside);
+  st.counters["miss_find"] = double(miss_find);
+  st.counters["miss_pointquery"] = double(miss_pq);
+  st.counters["miss_occludedray"] = double(miss_ray);
+}
+
+}  // namespace
+
+BENCHMARK(BM_WalkTrajectories)
+    ->ArgsProduct({{5, 25, 100}, {0, 1}})
+    ->ArgNames({"step_pct", "stream"})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ColdBvh)->Arg(0)->Arg(1);
+BENCHMARK(BM_BruteForce)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Kernel6Dof)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MissCount)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();

@@ -1,0 +1,236 @@
+#pragma once
+// The exact double-precision point-in-cell test shared by the neighbour walk, the BVH callbacks
+// and the brute-force reference, so that all three agree by construction.
+//
+// Simplices: barycentric coordinates directly; the exit face is the most negative one.
+// Other types: the Newton inverse map from the cell centre decides inside (abandoned after one
+// step for points far outside the cell). For a point outside, the exit face (for the walk) is the
+// face whose plane the point is beyond by more than the face's warp, if any (neighbours agree on
+// it: they see the same plane); otherwise the point is next to the cell and the most violated
+// parametric constraint of the inverse map names the face (as the neighbour's own map agrees).
+// Newton failing there is reported as Failed, never guessed.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "mesh/elements.hpp"
+#include "mesh/mesh.hpp"
+
+namespace icetraj::mesh::detail {
+
+enum class CellOutcome : std::uint8_t { Inside = 0, Outside = 1, Failed = 2 };
+
+struct CellTest {
+  CellOutcome outcome = CellOutcome::Outside;
+  std::int8_t face = -1;  // Outside: the local face to step across
+  std::int8_t nodes = 0;  // Inside: number of weights
+  double xi[3] = {0, 0, 0};
+  double N[elements::kMaxNodes];  // Inside: shape function values (interpolation weights)
+};
+
+/// Bounding boxes are padded by this fraction of the cell's extent; it covers the inside tolerance.
+constexpr double kBoxPad = 1e-8;
+/// A first Newton step longer than this (parametric) means the point is well outside the cell:
+/// the face planes then choose the exit instead of the extrapolated inverse map.
+constexpr double kFarStep = 2.0;
+
+/// Face whose plane p is farthest outside of (3D: planes through the face centroid with the mean
+/// normal; 2D: the edges). Sets *clearly to whether p is outside that plane by more than the face's
+/// warp plus the padding, i.e. certainly outside the (bilinear) face.
+template <CellType T>
+inline int geometricExitFace(const double (*X)[3], const double* p, double pad, bool* clearly) {
+  constexpr const elements::FaceTable& ft = elements::faces(T);
+  int best = 0;
+  double best_d = -1e300;
+  *clearly = false;
+  for (int f = 0; f < ft.count; ++f) {
+    const std::int8_t* fn = ft.node[f];
+    double d, warp = 0;
+    if constexpr (elements::Element<T>::kDim == 2) {
+      const double* a = X[fn[0]];
+      const double* b = X[fn[1]];
+      const double nx = b[1] - a[1], ny = -(b[0] - a[0]);
+      const double len = std::sqrt(nx * nx + ny * ny);
+      d = (nx * (p[0] - 0.5 * (a[0] + b[0])) + ny * (p[1] - 0.5 * (a[1] + b[1]))) / len;
+    } else {
+      double A[3], c[3];
+      if (ft.size[f] == 3) {
+        const double* a = X[fn[0]];
+        const double* b = X[fn[1]];
+        const double* e = X[fn[2]];
+        const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {e[0] - a[0], e[1] - a[1], e[2] - a[2]};
+        A[0] = u[1] * v[2] - u[2] * v[1], A[1] = u[2] * v[0] - u[0] * v[2], A[2] = u[0] * v[1] - u[1] * v[0];
+        for (int k = 0; k < 3; ++k) c[k] = (a[k] + b[k] + e[k]) / 3;
+      } else {
+        const double* a = X[fn[0]];
+        const double* b = X[fn[1]];
+        const double* e = X[fn[2]];
+        const double* g = X[fn[3]];
+        const double u[3] = {e[0] - a[0], e[1] - a[1], e[2] - a[2]}, v[3] = {g[0] - b[0], g[1] - b[1], g[2] - b[2]};
+        A[0] = u[1] * v[2] - u[2] * v[1], A[1] = u[2] * v[0] - u[0] * v[2], A[2] = u[0] * v[1] - u[1] * v[0];
+        for (int k = 0; k < 3; ++k) c[k] = 0.25 * (a[k] + b[k] + e[k] + g[k]);
+      }
+      const double len = std::sqrt(A[0] * A[0] + A[1] * A[1] + A[2] * A[2]);
+      const double inv = len > 0 ? 1.0 / len : 0.0;
+      d = (A[0] * (p[0] - c[0]) + A[1] * (p[1] - c[1]) + A[2] * (p[2] - c[2])) * inv;
+      if (ft.size[f] == 4)
+        for (int k = 0; k < 4; ++k) {
+          const double* q = X[fn[k]];
+          warp = std::max(warp, std::fabs((A[0] * (q[0] - c[0]) + A[1] * (q[1] - c[1]) + A[2] * (q[2] - c[2])) * inv));
+        }
+    }
+    // Rank by the distance beyond the face's warp band: a point within the band of a warped face
+    // may lie on either side of the bilinear surface, so a clearly violated face goes first.
+    if (d - warp > best_d) best_d = d - warp, best = f;
+    if (d > warp + pad) *clearly = true;
+  }
+  return best;
+}
+
+/// An exact, cheap reject for the BVH's candidate cells: p is beyond some face's plane by more
+/// than every node of the cell (plus padding), so outside the nodes' convex hull, which holds
+/// the cell (its points are convex combinations of the nodes). The full test says Outside for
+/// every point this rejects, so using it first changes no answer.
+template <CellType T>
+inline bool outsideHull(const double (*X)[3], const double* p) {
+  using E = elements::Element<T>;
+  constexpr int n = E::kNodes;
+  constexpr const elements::FaceTable& ft = elements::faces(T);
+  if constexpr (E::kDim == 2) {
+    return false;
+  } else {
+    for (int f = 0; f < ft.count; ++f) {
+      const std::int8_t* fn = ft.node[f];
+      const double* a = X[fn[0]];
+      const double* b = X[fn[1]];
+      const double* e = X[fn[2]];
+      const double* g = ft.size[f] == 4 ? X[fn[3]] : X[fn[0]];
+      // normal: diagonals' cross product (quads), edges' (triangles); origin at node a
+      const double u[3] = {e[0] - a[0], e[1] - a[1], e[2] - a[2]};
+      const double v[3] = {ft.size[f] == 4 ? g[0] - b[0] : b[0] - a[0], ft.size[f] == 4 ? g[1] - b[1] : b[1] - a[1],
+                           ft.size[f] == 4 ? g[2] - b[2] : b[2] - a[2]};
+      double A[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+      if (ft.size[f] == 3) A[0] = -A[0], A[1] = -A[1], A[2] = -A[2];  // (b-a) x (e-a) = -(e-a) x (b-a)
+      const double dp = A[0] * (p[0] - a[0]) + A[1] * (p[1] - a[1]) + A[2] * (p[2] - a[2]);
+      if (!(dp > 0)) continue;
+      double dmax = 0;  // node a itself
+      for (int k = 0; k < n; ++k)
+        dmax = std::max(dmax, A[0] * (X[k][0] - a[0]) + A[1] * (X[k][1] - a[1]) + A[2] * (X[k][2] - a[2]));
+      if (dp <= dmax) continue;
+      double ext = 0;
+      for (int k = 1; k < n; ++k)
+        for (int c = 0; c < 3; ++c) ext = std::max(ext, std::fabs(X[k][c] - X[0][c]));
+      const double len = std::sqrt(A[0] * A[0] + A[1] * A[1] + A[2] * A[2]);
+      if (dp - dmax > 2 * kBoxPad * ext * len) return true;
+    }
+    return false;
+  }
+}
+
+/// The point-in-cell test for a cell of type T with nodes X.
+template <CellType T>
+inline void testCellNodes(const double (*X)[3], const double* p, CellTest& r) {
+  using E = elements::Element<T>;
+  constexpr int n = E::kNodes;
+  if constexpr (T == CellType::Tetra || T == CellType::Triangle) {
+    const bool ok = T == CellType::Tetra ? elements::tetBarycentric(X, p, r.xi) : elements::triBarycentric(X, p, r.xi);
+    if (!ok) {
+      r.outcome = CellOutcome::Failed;
+      return;
+    }
+    int f;
+    const double v = E::violation(r.xi, &f);
+    if (v <= elements::kInsideTol) {
+      r.outcome = CellOutcome::Inside;
+      r.nodes = n;
+      E::shape(r.xi, r.N);
+    } else {
+      r.outcome = CellOutcome::Outside;
+      r.face = static_cast<std::int8_t>(f);
+    }
+    return;
+  } else {
+    constexpr int dim = E::kDim;
+    elements::detail::LocalMap<T> M;
+    M.init(X);
+    const double pl[3] = {p[0] - X[0][0], p[1] - X[0][1], dim == 3 ? p[2] - X[0][2] : 0.0};
+    const double pad = kBoxPad * M.size;
+    auto inverse = [&](double far_bound) {
+      int it;
+      const elements::InverseStatus st = elements::inverseLocal<T>(M, pl, r.xi, &it, far_bound);
+      if (st != elements::InverseStatus::Converged) return st;
+      int f;
+      if (E::violation(r.xi, &f) > elements::kInsideTol) {
+        r.face = static_cast<std::int8_t>(f);
+      } else {
+        r.outcome = CellOutcome::Inside;
+        r.nodes = n;
+        E::shape(r.xi, r.N);
+      }
+      return st;
+    };
+    // 1. The inverse map decides inside (the usual case on a walk: the point is in the hint cell);
+    //    a first Newton step that jumps far says the point is well outside.
+    r.outcome = CellOutcome::Outside;
+    r.face = -1;
+    elements::InverseStatus st = inverse(kFarStep);
+    if (r.outcome == CellOutcome::Inside) return;
+    // 2. Outside (or no convergence): a point beyond a face's plane by more than the face's warp
+    //    steps across it. Neighbours see the same plane with the opposite normal, so they agree.
+    bool clearly;
+    const int g = geometricExitFace<T>(X, p, pad, &clearly);
+    if (clearly) {
+      r.outcome = CellOutcome::Outside;
+      r.face = static_cast<std::int8_t>(g);
+      return;
+    }
+    // 3. Within every face's band, i.e. next to the cell: the inverse map's extension is reliable
+    //    here and steps across the violated (bilinear) face, as the neighbour's own map agrees.
+    if (st == elements::InverseStatus::Far) st = inverse(1e300);
+    if (r.outcome == CellOutcome::Inside) return;
+    if (st != elements::InverseStatus::Converged) {
+      r.outcome = CellOutcome::Failed;
+      r.face = static_cast<std::int8_t>(g);
+    }
+  }
+}
+
+template <CellType T>
+inline void testCellT(const UnstructuredMesh& m, std::int32_t c, const double* p, CellTest& r, bool prefilter) {
+  constexpr int n = elements::Element<T>::kNodes;
+  const std::int32_t* nd = m.cellNodes(c);
+  const double* x = m.x();
+  const double* y = m.y();
+  const double* z = m.z();
+  double X[n][3];
+  for (int k = 0; k < n; ++k) {
+    X[k][0] = x[nd[k]];
+    X[k][1] = y[nd[k]];
+    X[k][2] = z[nd[k]];
+  }
+  if constexpr (T != CellType::Tetra && T != CellType::Triangle) {
+    if (prefilter && outsideHull<T>(X, p)) {
+      r.outcome = CellOutcome::Outside;
+      r.face = -1;
+      return;
+    }
+  }
+  testCellNodes<T>(X, p, r);
+}
+
+/// Point-in-cell test of cell c (p: x, y, z; 2D meshes ignore z). prefilter: reject points
+/// outside the nodes' hull first (for candidates that rarely hold p; the exit face is then -1).
+inline void testCell(const UnstructuredMesh& m, std::int32_t c, const double* p, CellTest& r, bool prefilter = false) {
+  switch (m.cellType(c)) {
+    case CellType::Tetra: testCellT<CellType::Tetra>(m, c, p, r, prefilter); return;
+    case CellType::Hexahedron: testCellT<CellType::Hexahedron>(m, c, p, r, prefilter); return;
+    case CellType::Wedge: testCellT<CellType::Wedge>(m, c, p, r, prefilter); return;
+    case CellType::Pyramid: testCellT<CellType::Pyramid>(m, c, p, r, prefilter); return;
+    case CellType::Triangle: testCellT<CellType::Triangle>(m, c, p, r, prefilter); return;
+    case CellType::Quad: testCellT<CellType::Quad>(m, c, p, r, prefilter); return;
+    case CellType::Line: break;
+  }
+  r.outcome = CellOutcome::Failed;
+}
+
+}  // namespace icetraj::mesh::detail

@@ -1,0 +1,227 @@
+#pragma once
+// The hint-cell test for several lanes at once (the maps are elements.hpp's LocalMap, lane-wise:
+// keep the two in step). Newton's loop is latency-bound (each iteration
+// waits for the previous one), so the scalar test uses a fraction of the core; kPack independent
+// lanes iterated together (lanes innermost, so the compiler vectorises) fill it. Same maps, same
+// stopping rules and the same inside test as the scalar path (cell_test.hpp): a lane this test
+// does not find inside is handed to the scalar walk, which re-tests the cell exactly as before.
+#include <cmath>
+#include <cstdint>
+
+#include "mesh/detail/cell_test.hpp"
+#include "mesh/elements.hpp"
+#include "mesh/mesh.hpp"
+
+namespace icetraj::mesh::detail {
+
+constexpr int kPack = 4;
+
+/// Per-lane forward maps x(xi) - X0 of kPack cells of one type, lanes innermost.
+template <CellType T>
+struct PackedMap;
+
+template <>
+struct PackedMap<CellType::Hexahedron> {
+  static constexpr int kCoef = 7;
+  double a[kCoef][3][kPack];  // r, s, t, rs, rt, st, rst
+  double size[kPack];
+  void set(int l, const double (*X)[3]) {
+    double sz = 0;
+    for (int i = 0; i < 3; ++i) {
+      a[0][i][l] = X[1][i] - X[0][i];
+      a[1][i][l] = X[3][i] - X[0][i];
+      a[2][i][l] = X[4][i] - X[0][i];
+      a[3][i][l] = X[0][i] - X[1][i] + X[2][i] - X[3][i];
+      a[4][i][l] = X[0][i] - X[1][i] - X[4][i] + X[5][i];
+      a[5][i][l] = X[0][i] - X[3][i] - X[4][i] + X[7][i];
+      a[6][i][l] = -X[0][i] + X[1][i] - X[2][i] + X[3][i] + X[4][i] - X[5][i] + X[6][i] - X[7][i];
+      sz = std::max(sz, std::max(std::fabs(a[0][i][l]), std::max(std::fabs(a[1][i][l]), std::fabs(a[2][i][l]))));
+    }
+    size[l] = sz;
+  }
+  void eval(const double (*xi)[kPack], double (*x)[kPack], double (*J)[3][kPack]) const {
+    for (int i = 0; i < 3; ++i)
+      for (int l = 0; l < kPack; ++l) {
+        const double r = xi[0][l], s = xi[1][l], t = xi[2][l], rs = r * s, rt = r * t, st = s * t, rst = rs * t;
+        x[i][l] = ((a[0][i][l] * r + a[1][i][l] * s) + (a[2][i][l] * t + a[3][i][l] * rs)) +
+                  ((a[4][i][l] * rt + a[5][i][l] * st) + a[6][i][l] * rst);
+        J[i][0][l] = (a[0][i][l] + a[3][i][l] * s) + (a[4][i][l] * t + a[6][i][l] * st);
+        J[i][1][l] = (a[1][i][l] + a[3][i][l] * r) + (a[5][i][l] * t + a[6][i][l] * rt);
+        J[i][2][l] = (a[2][i][l] + a[4][i][l] * r) + (a[5][i][l] * s + a[6][i][l] * rs);
+      }
+  }
+};
+
+template <>
+struct PackedMap<CellType::Wedge> {
+  double a[5][3][kPack];  // r, s, t, rt, st
+  double size[kPack];
+  void set(int l, const double (*X)[3]) {
+    double sz = 0;
+    for (int i = 0; i < 3; ++i) {
+      a[0][i][l] = X[2][i] - X[0][i];
+      a[1][i][l] = X[1][i] - X[0][i];
+      a[2][i][l] = X[3][i] - X[0][i];
+      a[3][i][l] = X[0][i] - X[2][i] - X[3][i] + X[5][i];
+      a[4][i][l] = X[0][i] - X[1][i] - X[3][i] + X[4][i];
+      sz = std::max(sz, std::max(std::fabs(a[0][i][l]), std::max(std::fabs(a[1][i][l]), std::fabs(a[2][i][l]))));
+    }
+    size[l] = sz;
+  }
+  void eval(const double (*xi)[kPack], double (*x)[kPack], double (*J)[3][kPack]) const {
+    for (int i = 0; i < 3; ++i)
+      for (int l = 0; l < kPack; ++l) {
+        const double r = xi[0][l], s = xi[1][l], t = xi[2][l];
+        x[i][l] = (a[0][i][l] * r + a[1][i][l] * s) + (a[2][i][l] * t + (a[3][i][l] * r + a[4][i][l] * s) * t);
+        J[i][0][l] = a[0][i][l] + a[3][i][l] * t;
+        J[i][1][l] = a[1][i][l] + a[4][i][l] * t;
+        J[i][2][l] = a[2][i][l] + a[3][i][l] * r + a[4][i][l] * s;
+      }
+  }
+};
+
+template <>
+struct PackedMap<CellType::Pyramid> {
+  double e1[3][kPack], e3[3][kPack], e4[3][kPack], d[3][kPack], m[3][kPack];
+  double size[kPack];
+  void set(int l, const double (*X)[3]) {
+    double sz = 0;
+    for (int i = 0; i < 3; ++i) {
+      e1[i][l] = X[1][i] - X[0][i];
+      e3[i][l] = X[3][i] - X[0][i];
+      e4[i][l] = X[4][i] - X[0][i];
+      d[i][l] = X[0][i] - X[1][i] + X[2][i] - X[3][i];
+      m[i][l] = e4[i][l] - 0.5 * (e1[i][l] + e3[i][l]);
+      sz = std::max(sz, std::max(std::fabs(e1[i][l]), std::max(std::fabs(e3[i][l]), std::fabs(e4[i][l]))));
+    }
+    size[l] = sz;
+  }
+  void eval(const double (*xi)[kPack], double (*x)[kPack], double (*J)[3][kPack]) const {
+    double aq[kPack], bq[kPack], g[kPack], gz[kPack], a[kPack], b[kPack];
+    for (int l = 0; l < kPack; ++l) {
+      const double z = xi[2][l];
+      a[l] = xi[0][l] - 0.5 * z;
+      b[l] = xi[1][l] - 0.5 * z;
+      const double q = 1 - z;
+      const double iq = 1.0 / (std::fabs(q) < 1e-12 ? (q < 0 ? -1e-12 : 1e-12) : q);
+      aq[l] = a[l] * iq;
+      bq[l] = b[l] * iq;
+      g[l] = a[l] * bq[l];
+      gz[l] = g[l] * iq - 0.5 * (aq[l] + bq[l]);
+    }
+    for (int i = 0; i < 3; ++i)
+      for (int l = 0; l < kPack; ++l) {
+        x[i][l] = (a[l] * e1[i][l] + b[l] * e3[i][l]) + (xi[2][l] * e4[i][l] + g[l] * d[i][l]);
+        J[i][0][l] = e1[i][l] + bq[l] * d[i][l];
+        J[i][1][l] = e3[i][l] + aq[l] * d[i][l];
+        J[i][2][l] = m[i][l] + gz[l] * d[i][l];
+      }
+  }
+};
+
+/// Newton for kPack lanes at once: the scalar newtonLocal's rules (residual below 1e-14 of the
+/// cell size, or a step below kNewtonTol; singular Jacobian; divergence) applied per lane. Lanes
+/// keep iterating in lockstep until all have stopped; a stopped lane's xi is no longer updated.
+template <CellType T>
+inline void newtonPacked(const PackedMap<T>& M, const double (*pl)[kPack], const double* centre, double (*xi)[kPack],
+                         elements::InverseStatus* st) {
+  using elements::InverseStatus;
+  bool done[kPack];
+  for (int l = 0; l < kPack; ++l) {
+    for (int a = 0; a < 3; ++a) xi[a][l] = centre[a];
+    done[l] = false;
+    st[l] = InverseStatus::NotConverged;
+  }
+  for (int it = 1; it <= elements::kNewtonMaxIter; ++it) {
+    double x[3][kPack], J[3][3][kPack], r[3][kPack], dxi[3][kPack], ok[kPack];
+    M.eval(xi, x, J);
+    for (int a = 0; a < 3; ++a)
+      for (int l = 0; l < kPack; ++l) r[a][l] = pl[a][l] - x[a][l];
+    for (int l = 0; l < kPack; ++l) {
+      // solve3 lane-wise (cofactors), without branches
+      const double c00 = J[1][1][l] * J[2][2][l] - J[1][2][l] * J[2][1][l];
+      const double c01 = J[1][2][l] * J[2][0][l] - J[1][0][l] * J[2][2][l];
+      const double c02 = J[1][0][l] * J[2][1][l] - J[1][1][l] * J[2][0][l];
+      const double c10 = J[0][2][l] * J[2][1][l] - J[0][1][l] * J[2][2][l];
+      const double c11 = J[0][0][l] * J[2][2][l] - J[0][2][l] * J[2][0][l];
+      const double c12 = J[0][1][l] * J[2][0][l] - J[0][0][l] * J[2][1][l];
+      const double c20 = J[0][1][l] * J[1][2][l] - J[0][2][l] * J[1][1][l];
+      const double c21 = J[0][2][l] * J[1][0][l] - J[0][0][l] * J[1][2][l];
+      const double c22 = J[0][0][l] * J[1][1][l] - J[0][1][l] * J[1][0][l];
+      const double det = J[0][0][l] * c00 + J[0][1][l] * c01 + J[0][2][l] * c02;
+      const double n0 = J[0][0][l] * J[0][0][l] + J[1][0][l] * J[1][0][l] + J[2][0][l] * J[2][0][l];
+      const double n1 = J[0][1][l] * J[0][1][l] + J[1][1][l] * J[1][1][l] + J[2][1][l] * J[2][1][l];
+      const double n2 = J[0][2][l] * J[0][2][l] + J[1][2][l] * J[1][2][l] + J[2][2][l] * J[2][2][l];
+      ok[l] = det * det > 1e-28 * n0 * n1 * n2 ? 1.0 : 0.0;
+      const double inv = 1.0 / det;
+      dxi[0][l] = (c00 * r[0][l] + c10 * r[1][l] + c20 * r[2][l]) * inv;
+      dxi[1][l] = (c01 * r[0][l] + c11 * r[1][l] + c21 * r[2][l]) * inv;
+      dxi[2][l] = (c02 * r[0][l] + c12 * r[1][l] + c22 * r[2][l]) * inv;
+    }
+    bool all = true;
+    for (int l = 0; l < kPack; ++l) {
+      if (done[l]) continue;
+      const double res = std::max(std::fabs(r[0][l]), std::max(std::fabs(r[1][l]), std::fabs(r[2][l])));
+      if (res <= 1e-14 * M.size[l]) {
+        st[l] = InverseStatus::Converged;
+        done[l] = true;
+        continue;
+      }
+      if (ok[l] == 0.0) {
+        st[l] = InverseStatus::Singular;
+        done[l] = true;
+        continue;
+      }
+      for (int a = 0; a < 3; ++a) xi[a][l] += dxi[a][l];
+      const double step = std::max(std::fabs(dxi[0][l]), std::max(std::fabs(dxi[1][l]), std::fabs(dxi[2][l])));
+      if (step < elements::kNewtonTol) {
+        st[l] = InverseStatus::Converged;
+        done[l] = true;
+      } else if (it == 1 && step > kFarStep) {
+        st[l] = InverseStatus::Far;
+        done[l] = true;
+      } else if (!(std::fabs(xi[0][l]) + std::fabs(xi[1][l]) + std::fabs(xi[2][l]) < 1e3)) {
+        done[l] = true;
+      }
+      all = all && done[l];
+    }
+    if (all) return;
+  }
+}
+
+/// Inside test of kPack (cell, point) lanes of one 3D type: sets r[l] for the lanes found inside
+/// (outcome Inside) and leaves the others' outcome Outside, to be decided by the scalar test.
+template <CellType T>
+inline void testPacked(const UnstructuredMesh& m, const std::int32_t* cells, const double (*p)[3], int lanes,
+                       CellTest* r) {
+  using E = elements::Element<T>;
+  constexpr int n = E::kNodes;
+  PackedMap<T> M;
+  double pl[3][kPack];
+  const double* xs[3] = {m.x(), m.y(), m.z()};
+  for (int l = 0; l < kPack; ++l) {
+    const int src = l < lanes ? l : 0;  // pad with copies of lane 0
+    const std::int32_t* nd = m.cellNodes(cells[src]);
+    double X[n][3];
+    for (int k = 0; k < n; ++k)
+      for (int a = 0; a < 3; ++a) X[k][a] = xs[a][nd[k]];
+    M.set(l, X);
+    for (int a = 0; a < 3; ++a) pl[a][l] = p[src][a] - X[0][a];
+  }
+  double xi[3][kPack];
+  elements::InverseStatus st[kPack];
+  newtonPacked<T>(M, pl, elements::detail::kCentreOf<T>, xi, st);
+  for (int l = 0; l < lanes; ++l) {
+    r[l].outcome = CellOutcome::Outside;
+    if (st[l] != elements::InverseStatus::Converged) continue;
+    const double x3[3] = {xi[0][l], xi[1][l], xi[2][l]};
+    int f;
+    if (E::violation(x3, &f) > elements::kInsideTol) continue;
+    r[l].outcome = CellOutcome::Inside;
+    r[l].nodes = n;
+    for (int a = 0; a < 3; ++a) r[l].xi[a] = x3[a];
+    E::shape(x3, r[l].N);
+  }
+}
+
+}  // namespace icetraj::mesh::detail

@@ -1,0 +1,151 @@
+#include "mesh/mesh_flow.hpp"
+
+#include <algorithm>
+#include <vector>
+
+#include "kernel/error.hpp"
+#include "mesh/elements.hpp"
+
+namespace icetraj::mesh {
+
+using kernel::FlowQuery;
+
+MeshFlowField::MeshFlowField(UnstructuredMesh mesh, const MeshFlowOptions& options)
+    : mesh_(std::make_shared<const UnstructuredMesh>(std::move(mesh))), opt_(options) {
+  init();
+}
+
+MeshFlowField::MeshFlowField(std::shared_ptr<const UnstructuredMesh> mesh, const MeshFlowOptions& options)
+    : mesh_(std::move(mesh)), opt_(options) {
+  ICETRAJ_CHECK(mesh_ != nullptr, "MeshFlowField: no mesh");
+  init();
+}
+
+MeshFlowField::~MeshFlowField() = default;
+
+void MeshFlowField::init() {
+  locator_ = std::make_unique<CellLocator>(*mesh_, opt_.locator);
+  free_rho_ = opt_.freestream_density;
+  if (mesh_->hasDensity() && !(free_rho_ > 0)) {
+    // Mean over the nodes of the non-wall hull faces (the far field, where freestream applies).
+    const UnstructuredMesh& m = *mesh_;
+    std::vector<std::uint8_t> seen(std::size_t(m.nodeCount()), 0);
+    double sum = 0;
+    std::int64_t count = 0;
+    std::int32_t fn[4];
+    for (std::int32_t c = 0; c < m.cellCount(); ++c)
+      for (int f = 0; f < m.faceCount(c); ++f) {
+        const std::int32_t nb = m.neighbour(c, f);
+        if (!UnstructuredMesh::isBoundary(nb) || m.isWall(UnstructuredMesh::boundaryIndex(nb))) continue;
+        const int k = m.faceNodes(c, f, fn);
+        for (int i = 0; i < k; ++i)
+          if (!seen[std::size_t(fn[i])]) {
+            seen[std::size_t(fn[i])] = 1;
+            sum += m.rho()[fn[i]];
+            ++count;
+          }
+      }
+    if (count == 0)
+      for (std::int32_t n = 0; n < m.nodeCount(); ++n) sum += m.rho()[n], ++count;
+    free_rho_ = sum / double(count);
+  }
+}
+
+void MeshFlowField::sample(const FlowQuery& q) const {
+  // Lanes are located kChunk at a time (CellLocator::findBatch tests their hint cells together);
+  // each lane's answer is the one it would get on its own, whatever the batch.
+  constexpr std::size_t kChunk = 64;
+  Location loc[kChunk];
+  std::int32_t no_hint[kChunk];
+  std::fill(no_hint, no_hint + kChunk, -1);
+  for (std::size_t i0 = 0; i0 < q.n; i0 += kChunk) {
+    const std::size_t nn = std::min(kChunk, q.n - i0);
+    const std::uint8_t* act = q.active ? q.active + i0 : nullptr;
+    locator_->findBatch(nn, q.x + i0, q.y + i0, q.z + i0, act, q.cell ? q.cell + i0 : no_hint, loc);
+    for (std::size_t j = 0; j < nn; ++j)
+      if (!act || act[j]) store(q, i0 + j, loc[j]);
+  }
+}
+
+void MeshFlowField::store(const FlowQuery& q, std::size_t i, const Location& L) const {
+  const UnstructuredMesh& m = *mesh_;
+  std::uint8_t flag = kernel::kFlowOk;
+  double u = 0, v = 0, w = 0, rho = free_rho_;
+  if (L.status == LocateStatus::Inside) {
+    const std::int32_t* nd = m.cellNodes(L.cell);
+    const double* U = m.u();
+    const double* V = m.v();
+    const double* W = m.w();
+    const double* R = m.rho();
+    rho = 0;
+    for (int k = 0; k < L.nodes; ++k) {
+      const double N = L.weights[k];
+      const std::int32_t n = nd[k];
+      u += N * U[n];
+      v += N * V[n];
+      w += N * W[n];
+      if (R) rho += N * R[n];
+    }
+  } else if (L.status == LocateStatus::Outside) {
+    if (L.boundary >= 0 && m.isWall(L.boundary)) {
+      flag = kernel::kFlowWall;
+    } else if (opt_.outside == OutsidePolicy::Freestream) {
+      u = opt_.freestream[0];
+      v = opt_.freestream[1];
+      w = opt_.freestream[2];
+    } else {
+      flag = kernel::kFlowOutside;
+    }
+  } else {
+    flag = kernel::kFlowFailed;
+  }
+  q.u[i] = u;
+  q.v[i] = v;
+  q.w[i] = w;
+  if (q.rho && m.hasDensity()) q.rho[i] = rho;
+  if (q.flag) q.flag[i] = flag;
+  if (q.cell) q.cell[i] = L.cell;
+}
+
+Vec3 MeshFlowField::velocityAt(const Vec3& p, std::int32_t hint, std::uint8_t* flag, std::int32_t* cell) const {
+  double x = p[0], y = p[1], z = p[2], u = 0, v = 0, w = 0, rho = 0;
+  std::uint8_t act = 1, f = kernel::kFlowOk;
+  std::int32_t c = hint;
+  FlowQuery q;
+  q.n = 1;
+  q.x = &x;
+  q.y = &y;
+  q.z = &z;
+  q.active = &act;
+  q.u = &u;
+  q.v = &v;
+  q.w = &w;
+  q.rho = &rho;
+  q.cell = &c;
+  q.flag = &f;
+  sample(q);
+  if (flag) *flag = f;
+  if (cell) *cell = c;
+  return {u, v, w};
+}
+
+int MeshFlowField::boundaryAt(const Vec3& p, std::int32_t hint) const {
+  const Location L = locator_->find(p, hint);
+  if (L.status == LocateStatus::Outside) return L.boundary;
+  if (L.status != LocateStatus::Inside) return -1;
+  // On the hull (an impact point located to round-off lies on the wall, inside its cell): the
+  // hull face of the cell that p is closest to, if within kOnHull of it (parametric).
+  constexpr double kOnHull = 1e-6;
+  const UnstructuredMesh& m = *mesh_;
+  double v[elements::kMaxFaces];
+  elements::faceViolations(m.cellType(L.cell), L.xi, v);
+  int best = -1;
+  double best_v = -kOnHull;
+  for (int f = 0; f < m.faceCount(L.cell); ++f) {
+    const std::int32_t nb = m.neighbour(L.cell, f);
+    if (UnstructuredMesh::isBoundary(nb) && v[f] >= best_v) best_v = v[f], best = UnstructuredMesh::boundaryIndex(nb);
+  }
+  return best;
+}
+
+}  // namespace icetraj::mesh

@@ -1,0 +1,74 @@
+#pragma once
+// The CFD flowfield: kernel::FlowField on an UnstructuredMesh. Each active lane is located by a
+// walk from its previous cell (the lane's cell hint) with the BVH as fallback, and the node
+// velocity (and density) interpolated with the cell's shape functions (thesis section 3.1.4).
+#include <cstdint>
+#include <memory>
+
+#include "kernel/flowfield.hpp"
+#include "mesh/cell_locator.hpp"
+#include "mesh/mesh.hpp"
+
+namespace icetraj::mesh {
+
+/// What a point outside the mesh (that did not leave through a wall) gets.
+enum class OutsidePolicy : std::uint8_t {
+  Stop,        // kFlowOutside: the kernel ends the fragment as left_domain
+  Freestream,  // kFlowOk with MeshFlowOptions::freestream
+};
+
+struct MeshFlowOptions {
+  OutsidePolicy outside = OutsidePolicy::Stop;
+  Vec3 freestream{0, 0, 0};  // m/s, airplane axes (OutsidePolicy::Freestream)
+  /// kg/m^3 for freestream lanes when the mesh has a density field; <= 0: the mean density over
+  /// the nodes of the non-wall hull faces.
+  double freestream_density = 0;
+  CellLocator::Options locator;
+};
+
+/**
+ * A flowfield sampled from a CFD solution on an unstructured mesh.
+ *
+ * sample(): for each active lane, locate(x, y, z) with hint q.cell[i] (written back), then
+ *  - inside a cell: u, v, w (and rho when hasDensity()) interpolated, flag kFlowOk;
+ *  - outside, behind a wall boundary face (the walk left the mesh through a wall): kFlowWall,
+ *    velocity zero;
+ *  - outside otherwise: kFlowOutside (velocity zero), or with OutsidePolicy::Freestream the
+ *    freestream velocity (and density) and kFlowOk;
+ *  - the inverse map failed in the cell that seems to hold the point: kFlowFailed, velocity zero.
+ * For a point outside, q.cell[i] is set to the hull cell the search ended in, so that the next
+ * query of a fragment moving nearby walks from there; boundaryAt() names the boundary crossed.
+ * Thread-safe: sample() may run concurrently on different queries.
+ */
+class MeshFlowField final : public kernel::FlowField {
+ public:
+  explicit MeshFlowField(UnstructuredMesh mesh, const MeshFlowOptions& options = {});
+  explicit MeshFlowField(std::shared_ptr<const UnstructuredMesh> mesh, const MeshFlowOptions& options = {});
+  ~MeshFlowField() override;
+
+  void sample(const kernel::FlowQuery& q) const override;
+  bool hasDensity() const override { return mesh_->hasDensity(); }
+
+  /// The velocity sample() would give at p (flag and cell out when given).
+  Vec3 velocityAt(const Vec3& p, std::int32_t hint = -1, std::uint8_t* flag = nullptr,
+                  std::int32_t* cell = nullptr) const;
+  /// The boundary index p lies behind (searching from hint), or, for a point inside a cell within
+  /// 1e-6 (parametric) of one of its hull faces, that face's boundary; -1 otherwise or when not
+  /// known. For impact tallies (mesh().boundaryName(b)) at an impact point located by the kernel.
+  int boundaryAt(const Vec3& p, std::int32_t hint = -1) const;
+
+  const UnstructuredMesh& mesh() const { return *mesh_; }
+  const CellLocator& locator() const { return *locator_; }
+  const MeshFlowOptions& options() const { return opt_; }
+  double freestreamDensity() const { return free_rho_; }
+
+ private:
+  void init();
+  void store(const kernel::FlowQuery& q, std::size_t i, const Location& L) const;
+  std::shared_ptr<const UnstructuredMesh> mesh_;
+  std::unique_ptr<CellLocator> locator_;
+  MeshFlowOptions opt_;
+  double free_rho_ = 0;
+};
+
+}  // namespace icetraj::mesh

@@ -1,0 +1,87 @@
+# MPI tests (ICETRAJ_ENABLE_MPI, label mpi): the same campaign as one process and as 2 and 3 MPI
+# ranks must write byte-identical samples.csv, footprint.csv and trajectories (CASES.md: "the
+# same samples.csv, whatever the thread or process count"); also with monte_carlo.stop_when, and
+# a run resumed under mpirun. Include from tests/CMakeLists.txt:  include(${CMAKE_CURRENT_LIST_DIR}/mpi.cmake)
+if(NOT ICETRAJ_ENABLE_MPI)
+  return()
+endif()
+if(NOT MPIEXEC_EXECUTABLE)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
+
+get_filename_component(_icetraj_root ${CMAKE_CURRENT_LIST_DIR}/.. ABSOLUTE)
+set(_mpi_out ${CMAKE_CURRENT_BINARY_DIR}/mpi)
+file(MAKE_DIRECTORY ${_mpi_out})
+# root in CI containers; more ranks than cores on small machines. One OpenMP thread per rank.
+set(_mpirun ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe --bind-to none)
+set(_square ${_icetraj_root}/cases/uniform_2d_square_mc.yaml)
+set(_args --samples 3000 --threads 1 --quiet --no-plots)
+
+# A case that stops early (monte_carlo.stop_when), written here so that the test owns it.
+file(WRITE ${_mpi_out}/stop_case.yaml "schema: 1
+name: MPI test, vacuum drop onto a strip, adaptive stop
+units: si
+model: 3dof
+flowfield: {type: uniform, velocity: [0, 0, 0]}
+gravity: [0, -9.80665, 0]
+fragment: {shape: square_plate, length: 0.1, thickness: 0.01}
+aero: {model: none}
+release: {position: [0, 0, 0], velocity: [20, 0, 0]}
+integration: {dt: 2e-3, t_max: 2}
+stop: {plane: {axis: x, at: 10}}
+targets:
+  - name: strip
+    circle: {center: [10, 0.3, 0], diameter: 0.6}
+monte_carlo:
+  samples: 40000
+  seed: 3
+  sampling: sobol
+  stop_when: {target: strip, ci_halfwidth: 0.01}
+  vary:
+    release.position[1]: {uniform: [0, 2]}
+    release.velocity[0]: {uniform: [19, 21]}
+output: {trajectories: 3, footprint_bins: 0.1, plots: false}
+")
+
+# icetraj_mpi_run(NAME NP CASE FIXTURE ARGS...): NP 0 runs without mpirun.
+function(icetraj_mpi_run name np case fixture)
+  if(np EQUAL 0)
+    set(cmd $<TARGET_FILE:icetraj-batch>)
+  else()
+    set(cmd ${_mpirun} -np ${np} $<TARGET_FILE:icetraj-batch>)
+  endif()
+  add_test(NAME mpi_run_${name} COMMAND ${CMAKE_COMMAND} -E rm -rf ${_mpi_out}/${name})
+  add_test(NAME mpi_${name} COMMAND ${cmd} ${case} ${ARGN} --out ${_mpi_out}/${name})
+  set_tests_properties(mpi_run_${name} PROPERTIES LABELS mpi FIXTURES_SETUP ${fixture}_clean_${name})
+  set_tests_properties(mpi_${name} PROPERTIES LABELS mpi TIMEOUT 300 FIXTURES_SETUP ${fixture}
+                       FIXTURES_REQUIRED ${fixture}_clean_${name} RUN_SERIAL TRUE)
+endfunction()
+
+function(icetraj_mpi_compare name a b fixture)
+  foreach(f ${ARGN})
+    string(MAKE_C_IDENTIFIER ${f} fid)
+    add_test(NAME mpi_same_${name}_${fid} COMMAND ${CMAKE_COMMAND} -E compare_files ${_mpi_out}/${a}/${f} ${_mpi_out}/${b}/${f})
+    set_tests_properties(mpi_same_${name}_${fid} PROPERTIES LABELS "mpi;determinism" FIXTURES_REQUIRED ${fixture})
+  endforeach()
+endfunction()
+
+set(_files samples.csv footprint.csv checkpoint.json trajectories/sample_0.csv trajectories/trajectories.vtp)
+icetraj_mpi_run(np1 0 ${_square} mpi_square ${_args})
+icetraj_mpi_run(np2 2 ${_square} mpi_square ${_args})
+icetraj_mpi_run(np3 3 ${_square} mpi_square ${_args} --batch-size 64)  # 3 ranks: an uneven share of 16 chunks
+icetraj_mpi_compare(np1_np2 np1 np2 mpi_square ${_files})
+icetraj_mpi_compare(np1_np3 np1 np3 mpi_square ${_files})
+
+icetraj_mpi_run(stop_np1 0 ${_mpi_out}/stop_case.yaml mpi_stop --threads 2 --quiet --no-plots)
+icetraj_mpi_run(stop_np2 2 ${_mpi_out}/stop_case.yaml mpi_stop --threads 1 --quiet --no-plots)
+icetraj_mpi_compare(stop_np1_np2 stop_np1 stop_np2 mpi_stop samples.csv footprint.csv checkpoint.json)
+add_test(NAME mpi_stop_np2_stopped_early COMMAND ${CMAKE_COMMAND} -E cat ${_mpi_out}/stop_np2/summary.json)
+set_tests_properties(mpi_stop_np2_stopped_early PROPERTIES LABELS mpi FIXTURES_REQUIRED mpi_stop
+                     PASS_REGULAR_EXPRESSION "\"stopped_early\": true")
+
+# Resume under mpirun: the single-process run's folder cut back to 1000 rows (mid-chunk), its
+# summary and footprint removed, completed by 2 ranks: the outputs equal the uninterrupted run's.
+add_test(NAME mpi_resume_np2
+         COMMAND sh -c "rm -rf '${_mpi_out}/resume' && cp -r '${_mpi_out}/np1' '${_mpi_out}/resume' && head -n 1001 '${_mpi_out}/np1/samples.csv' > '${_mpi_out}/resume/samples.csv' && rm '${_mpi_out}/resume/summary.json' '${_mpi_out}/resume/footprint.csv' && ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe --bind-to none -np 2 '$<TARGET_FILE:icetraj-batch>' '${_square}' --samples 3000 --threads 1 --no-plots --resume --out '${_mpi_out}/resume' && cmp '${_mpi_out}/np1/samples.csv' '${_mpi_out}/resume/samples.csv' && cmp '${_mpi_out}/np1/footprint.csv' '${_mpi_out}/resume/footprint.csv' && cmp '${_mpi_out}/np1/trajectories/trajectories.vtp' '${_mpi_out}/resume/trajectories/trajectories.vtp'")
+set_tests_properties(mpi_resume_np2 PROPERTIES LABELS mpi TIMEOUT 300 FIXTURES_REQUIRED mpi_square RUN_SERIAL TRUE
+                     PASS_REGULAR_EXPRESSION "resumed: 1000 samples kept")
