@@ -43,6 +43,7 @@ if(ICETRAJ_NATIVE_ARCH)
   endif()
 endif()
 
+include(cmake/mpi.cmake)  # optional MPI build (ICETRAJ_ENABLE_MPI, off by default)
 add_subdirectory(kernel)
 add_subdirectory(mesh)
 add_subdirectory(io)

@@ -139,3 +139,4 @@ add_executable(docs_embedding_example ${PROJECT_SOURCE_DIR}/docs/embedding_examp
 target_link_libraries(docs_embedding_example PRIVATE icetraj::kernel icetraj_warnings)
 add_test(NAME docs_embedding_example COMMAND docs_embedding_example)
 set_tests_properties(docs_embedding_example PROPERTIES LABELS docs PASS_REGULAR_EXPRESSION "^crossed after [0-9]+ steps")
+include(${CMAKE_CURRENT_LIST_DIR}/mpi.cmake)
