@@ -122,14 +122,13 @@ icetraj_bad_test(cli_out_unwritable ARGS "${_ok_case} --quiet --no-plots --out /
 file(WRITE ${ICETRAJ_CLI_OUT}/not_a_folder.txt "a file where --out wants a folder\n")
 icetraj_bad_test(cli_out_is_a_file ARGS "${_ok_case} --quiet --no-plots --out ${ICETRAJ_CLI_OUT}/not_a_folder.txt"
                  EXPECT "not_a_folder.txt")
-# Known program bugs, disabled until fixed (see the README's test section):
-# --threads 100000 dies with SIGSEGV inside libgomp's GOMP_parallel.
+# Refused command lines that once crashed or were accepted:
+# --threads 100000 died with SIGSEGV inside libgomp's GOMP_parallel.
 icetraj_bad_test(cli_threads_huge ARGS "${_ok_case} --quiet --no-plots --out ${ICETRAJ_CLI_OUT}/threads_huge_out --threads 100000"
                  EXPECT "--threads")
-# --seed -5 is accepted (wrapped to 2^64 - 5) instead of refused.
+# --seed -5 was accepted (wrapped to 2^64 - 5) instead of refused.
 icetraj_bad_test(cli_seed_negative ARGS "${_ok_case} --quiet --no-plots --out ${ICETRAJ_CLI_OUT}/seed_negative_out --seed -5"
                  EXPECT "--seed")
-set_tests_properties(cli_threads_huge cli_seed_negative PROPERTIES DISABLED TRUE)
 # monte_carlo.vary of stop.plane.at is accepted and recorded but has no effect.
 icetraj_smoke_test(known_bug_vary_stop_plane vary_stop_plane DIR ${CMAKE_CURRENT_SOURCE_DIR}/cli/known_bugs)
 set_tests_properties(smoke_known_bug_vary_stop_plane PROPERTIES DISABLED TRUE)
