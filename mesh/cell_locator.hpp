@@ -27,8 +27,8 @@ struct Location {
   /// -1 when not known.
   int boundary = -1;
   int nodes = 0;          // Inside: number of weights (the cell's node count)
-  double xi[3];           // Inside: parametric coordinates (elements.hpp conventions)
-  double weights[8];      // Inside: shape function values at xi, in the cell's node order
+  double xi[3];           // Inside: parametric coordinates (elements.hpp conventions); else unset
+  double weights[8];      // Inside: shape function values at xi, in the cell's node order; else unset
   int hops = 0;           // cells the walk visited beyond the hint
   bool used_bvh = false;  // the BVH was queried
 };
