@@ -1040,6 +1040,14 @@ void parseVary(const Ctx& ctx, const Val& v, Case& c, MonteCarloSpec& mc) {
                "\" is not a numeric key of the case (e.g. fragment.length, release.position[1], aero.damping)");
     const std::string problem = varyProblem(c, *def, pp);
     if (!problem.empty()) fail(ctx, dv.path, dv.key_line, "cannot vary \"" + key + "\": " + problem);
+    // The integrator, the flowfield and the stop plane are built once per campaign: these keys are
+    // the same for every sample, so varying them would be recorded but have no effect.
+    for (const char* fixed : {"integration.", "stop.", "gravity", "flowfield.", "aero.side_force_coefficient",
+                              "aero.drag_coefficient"})
+      if (key.rfind(fixed, 0) == 0)
+        fail(ctx, dv.path, dv.key_line,
+             "cannot vary \"" + key + "\": it is set once per campaign (integrator, flowfield and stop plane are "
+             "shared by all samples); run one case per value instead");
     // On a copy: numericKey(Case&) sets an optional value the case leaves out (fragment.mass, ...),
     // which the resolved case must not show.
     const double* target = numericKey(probe, key);

@@ -129,9 +129,6 @@ icetraj_bad_test(cli_threads_huge ARGS "${_ok_case} --quiet --no-plots --out ${I
 # --seed -5 was accepted (wrapped to 2^64 - 5) instead of refused.
 icetraj_bad_test(cli_seed_negative ARGS "${_ok_case} --quiet --no-plots --out ${ICETRAJ_CLI_OUT}/seed_negative_out --seed -5"
                  EXPECT "--seed")
-# monte_carlo.vary of stop.plane.at is accepted and recorded but has no effect.
-icetraj_smoke_test(known_bug_vary_stop_plane vary_stop_plane DIR ${CMAKE_CURRENT_SOURCE_DIR}/cli/known_bugs)
-set_tests_properties(smoke_known_bug_vary_stop_plane PROPERTIES DISABLED TRUE)
 
 # The README's library example (docs/embedding_example.cpp) must compile and run.
 add_executable(docs_embedding_example ${PROJECT_SOURCE_DIR}/docs/embedding_example.cpp)

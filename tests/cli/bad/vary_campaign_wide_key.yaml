@@ -1,11 +1,9 @@
-# Known bug (ctest: smoke_known_bug_vary_stop_plane, disabled until fixed): monte_carlo.vary
-# accepts stop.plane.at, and samples.csv records the drawn values, but every sample still stops
-# at the nominal plane (the integrator is built once from the nominal case). The same holds for
-# gravity[i], flowfield.*, aero.side_force_coefficient, aero.drag_coefficient, integration.dt and
-# integration.t_max. When fixed, each crossing x equals the sample's stop.plane.at, within
-# [1 ft, 2 ft] (vary_stop_plane.expect).
+# Varying a key that is set once per campaign (the stop plane) is refused, naming key and line.
+# expect: monte_carlo.vary.stop.plane.at
+# expect: set once per campaign
+# expect: vary_campaign_wide_key.yaml:36
 schema: 1
-name: "Known bug: varying stop.plane.at has no effect"
+name: "Refused: varying stop.plane.at"
 units: us
 model: 3dof
 atmosphere:
