@@ -6,6 +6,44 @@
 
 namespace icetraj::kernel {
 
+PointSample samplePoint(const FlowField& field, const Vec3& p, std::int32_t* cell) {
+  double x = p[0], y = p[1], z = p[2];
+  PointSample r;
+  std::uint8_t act = 1;
+  std::int32_t c = cell ? *cell : -1;
+  FlowQuery q;
+  q.n = 1;
+  q.x = &x;
+  q.y = &y;
+  q.z = &z;
+  q.active = &act;
+  q.u = &r.velocity[0];
+  q.v = &r.velocity[1];
+  q.w = &r.velocity[2];
+  q.rho = &r.rho;
+  q.cell = &c;
+  q.flag = &r.flag;
+  field.sample(q);
+  if (cell) *cell = c;
+  return r;
+}
+
+namespace {
+/// sample() of a closed-form field: velocity(p) and whether p is inside the body (a wall).
+template <class Velocity, class Inside>
+void sampleAnalytic(const FlowQuery& q, Velocity&& velocity, Inside&& inside) {
+  for (std::size_t i = 0; i < q.n; ++i) {
+    if (q.active && !q.active[i]) continue;
+    const Vec3 p{q.x[i], q.y[i], q.z[i]};
+    const Vec3 v = velocity(p);
+    q.u[i] = v[0];
+    q.v[i] = v[1];
+    q.w[i] = v[2];
+    if (q.flag) q.flag[i] = inside(p) ? kFlowWall : kFlowOk;
+  }
+}
+}  // namespace
+
 void UniformFlow::sample(const FlowQuery& q) const {
   for (std::size_t i = 0; i < q.n; ++i) {
     q.u[i] = w_[0];
@@ -37,16 +75,10 @@ Vec3 CylinderFlow::velocityAt(const Vec3& p) const {
 }
 
 void CylinderFlow::sample(const FlowQuery& q) const {
-  for (std::size_t i = 0; i < q.n; ++i) {
-    if (q.active && !q.active[i]) continue;
-    const Vec3 p{q.x[i], q.y[i], q.z[i]};
-    const Vec3 v = velocityAt(p);
-    q.u[i] = v[0];
-    q.v[i] = v[1];
-    q.w[i] = v[2];
+  sampleAnalytic(q, [&](const Vec3& p) { return velocityAt(p); }, [&](const Vec3& p) {
     const double dx = p[0] - c_[0], dy = p[1] - c_[1];
-    if (q.flag) q.flag[i] = dx * dx + dy * dy < a_ * a_ ? kFlowWall : kFlowOk;
-  }
+    return dx * dx + dy * dy < a_ * a_;
+  });
 }
 
 SphereFlow::SphereFlow(const Vec3& freestream, double radius, const Vec3& center)
@@ -68,16 +100,10 @@ Vec3 SphereFlow::velocityAt(const Vec3& p) const {
 }
 
 void SphereFlow::sample(const FlowQuery& q) const {
-  for (std::size_t i = 0; i < q.n; ++i) {
-    if (q.active && !q.active[i]) continue;
-    const Vec3 p{q.x[i], q.y[i], q.z[i]};
-    const Vec3 v = velocityAt(p);
-    q.u[i] = v[0];
-    q.v[i] = v[1];
-    q.w[i] = v[2];
+  sampleAnalytic(q, [&](const Vec3& p) { return velocityAt(p); }, [&](const Vec3& p) {
     const double dx = p[0] - c_[0], dy = p[1] - c_[1], dz = p[2] - c_[2];
-    if (q.flag) q.flag[i] = dx * dx + dy * dy + dz * dz < a_ * a_ ? kFlowWall : kFlowOk;
-  }
+    return dx * dx + dy * dy + dz * dz < a_ * a_;
+  });
 }
 
 }  // namespace icetraj::kernel

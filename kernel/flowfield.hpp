@@ -46,6 +46,17 @@ class FlowField {
   virtual bool hasDensity() const { return false; }
 };
 
+/// What a flowfield gives at one point.
+struct PointSample {
+  Vec3 velocity{0, 0, 0};  // m/s
+  double rho = 0;          // kg/m^3, only meaningful when the field hasDensity()
+  std::uint8_t flag = kFlowOk;
+};
+
+/// One point through FlowField::sample(), for the rare scalar paths (event location, output);
+/// hot loops pass whole columns. `cell`: the hint in, the cell found out (may be null).
+PointSample samplePoint(const FlowField& field, const Vec3& p, std::int32_t* cell = nullptr);
+
 /// The same air velocity everywhere (thesis 3.1.1).
 class UniformFlow final : public FlowField {
  public:

@@ -43,24 +43,8 @@ struct Air {
 
 Air airAt(const Ctx& C, const double* s, std::int32_t* cell) {
   if (C.uniform) return {C.w[0], C.w[1], C.w[2], C.rho, kFlowOk};
-  double x = s[col::kX], y = s[col::kY], z = s[col::kZ], u = 0, v = 0, w = 0, rho = C.rho;
-  std::uint8_t act = 1, flag = kFlowOk;
-  std::int32_t c = cell ? *cell : -1;
-  FlowQuery q;
-  q.n = 1;
-  q.x = &x;
-  q.y = &y;
-  q.z = &z;
-  q.active = &act;
-  q.u = &u;
-  q.v = &v;
-  q.w = &w;
-  q.rho = &rho;
-  q.cell = &c;
-  q.flag = &flag;
-  C.flow->sample(q);
-  if (cell) *cell = c;
-  return {u, v, w, C.density_field ? rho : C.rho, flag};
+  const PointSample a = samplePoint(*C.flow, {s[col::kX], s[col::kY], s[col::kZ]}, cell);
+  return {a.velocity[0], a.velocity[1], a.velocity[2], C.density_field ? a.rho : C.rho, a.flag};
 }
 
 template <class Rhs>

@@ -108,25 +108,11 @@ void MeshFlowField::store(const FlowQuery& q, std::size_t i, const Location& L) 
 }
 
 Vec3 MeshFlowField::velocityAt(const Vec3& p, std::int32_t hint, std::uint8_t* flag, std::int32_t* cell) const {
-  double x = p[0], y = p[1], z = p[2], u = 0, v = 0, w = 0, rho = 0;
-  std::uint8_t act = 1, f = kernel::kFlowOk;
   std::int32_t c = hint;
-  FlowQuery q;
-  q.n = 1;
-  q.x = &x;
-  q.y = &y;
-  q.z = &z;
-  q.active = &act;
-  q.u = &u;
-  q.v = &v;
-  q.w = &w;
-  q.rho = &rho;
-  q.cell = &c;
-  q.flag = &f;
-  sample(q);
-  if (flag) *flag = f;
+  const kernel::PointSample r = kernel::samplePoint(*this, p, &c);
+  if (flag) *flag = r.flag;
   if (cell) *cell = c;
-  return {u, v, w};
+  return r.velocity;
 }
 
 int MeshFlowField::boundaryAt(const Vec3& p, std::int32_t hint) const {
