@@ -4,6 +4,7 @@ project(icetraj VERSION 0.1.0 LANGUAGES CXX)
 option(ICETRAJ_ENABLE_TESTS "Build GoogleTest suites" ON)
 option(ICETRAJ_ENABLE_BENCHMARKS "Build Google Benchmark binaries" ON)
 # PERFORMANCE.md: on this CPU -march=native prefers 256-bit vectors; 512-bit was worth 1.47x.
+option(ICETRAJ_ENABLE_FLOWGEN "Build the geometry, gmsh meshing and potential-flow solver (libgmsh-dev, libsuitesparse-dev)" ON)
 option(ICETRAJ_NATIVE_ARCH "Compile for this machine (-march=native -mprefer-vector-width=512)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -47,6 +48,9 @@ include(cmake/mpi.cmake)  # optional MPI build (ICETRAJ_ENABLE_MPI, off by defau
 add_subdirectory(kernel)
 add_subdirectory(mesh)
 add_subdirectory(io)
+if(ICETRAJ_ENABLE_FLOWGEN)
+  add_subdirectory(flowgen)
+endif()
 add_subdirectory(tools)
 
 if(ICETRAJ_ENABLE_TESTS)

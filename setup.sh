@@ -10,6 +10,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev librandom123-dev libcli11-dev libfmt-dev zlib1g-dev
   python3-matplotlib python3-numpy
   libopenmpi-dev openmpi-bin   # optional MPI build: cmake -DICETRAJ_ENABLE_MPI=ON (cmake/mpi.cmake)
+  libgmsh-dev libsuitesparse-dev  # flowgen: gmsh meshes and the potential-flow solver (cases/airfoil_*, wing_*)
   libcgns-dev                  # CGNS mesh reader (io/cgns.cmake); without it .cgns files are refused
 )
 SUDO=""

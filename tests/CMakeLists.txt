@@ -1,7 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # One GoogleTest executable per library; each folder's *_test.cpp are picked up.
-foreach(lib kernel mesh io)
+set(_libs kernel mesh io)
+if(ICETRAJ_ENABLE_FLOWGEN)
+  list(APPEND _libs flowgen)
+endif()
+foreach(lib ${_libs})
   file(GLOB _srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*_test.cpp)
   if(_srcs)
     add_executable(${lib}_tests ${_srcs})
