@@ -260,6 +260,10 @@ class VtuReader {
   std::size_t appended_ = std::string::npos;  // offset after '_'
   bool appended_base64_ = false;
   std::vector<PieceRef> pieces_;
+  bool has_names_ = false;
+  ArrayRef names_;  // FieldData String array "BoundaryNames" (io/write_vtu.hpp), if any
+  /// The strings of names_: entry k names the CellEntityIds value k.
+  std::vector<std::string> boundaryNames();
 };
 
 void VtuReader::scan() {
@@ -330,6 +334,24 @@ void VtuReader::scan() {
       };
       piece->points = count("NumberOfPoints");
       piece->cells = count("NumberOfCells");
+    } else if (tag.name == "DataArray" && parent == "FieldData" && tag.get("Name") &&
+               *tag.get("Name") == "BoundaryNames" && tag.get("type") && *tag.get("type") == "String") {
+      names_.tag_at = tag.begin;
+      names_.name = "BoundaryNames";
+      names_.type = "String";
+      if (const std::string* v = tag.get("format")) names_.format = *v;
+      if (const std::string* off = tag.get("offset")) {
+        std::int64_t o = 0;
+        if (!detail::parseInt(*off, o) || o < 0)
+          t_.failAt(tag.begin, "DataArray 'BoundaryNames': expected offset=\"<bytes>\" for appended data");
+        names_.offset = std::size_t(o);
+      }
+      names_.text_begin = names_.text_end = tag.end;
+      if (!tag.self_closing) {
+        std::size_t lt = t_.data().find('<', tag.end);
+        names_.text_end = lt == std::string_view::npos ? t_.size() : lt;
+      }
+      has_names_ = true;
     } else if (tag.name == "DataArray" && piece &&
                (parent == "Points" || parent == "Cells" || parent == "PointData" || parent == "CellData")) {
       ArrayRef a;
@@ -615,9 +637,42 @@ mesh::RawMesh VtuReader::read() {
       break;
     }
   }
+  const std::vector<std::string> names = boundaryNames();
+  if (has_names_) cell_fields.erase("CellEntityIds");  // written by writeVtu(): labels, not a field
   detail::splitCells(
-      raw, all, keep, labels, "boundary", [](std::int64_t v) { return std::to_string(v); }, std::move(cell_fields));
+      raw, all, keep, labels, "boundary",
+      [&](std::int64_t v) { return v >= 0 && std::size_t(v) < names.size() ? names[std::size_t(v)] : std::to_string(v); },
+      std::move(cell_fields));
   return raw;
+}
+
+std::vector<std::string> VtuReader::boundaryNames() {
+  std::vector<std::string> out;
+  if (!has_names_) return out;
+  std::string bytes;
+  if (names_.format == "ascii") {  // VTK writes a String array in ascii as its character codes
+    for (std::int64_t c : asciiValues<std::int64_t>(names_, "BoundaryNames",
+                                                    [](std::string_view s, std::int64_t& x) { return detail::parseInt(s, x); })) {
+      if (c < 0 || c > 255) failArray(names_, "BoundaryNames: expected character codes 0..255, got " + std::to_string(c));
+      bytes.push_back(char(c));
+    }
+  } else if (names_.format == "binary" || names_.format == "appended") {
+    std::size_t at = 0;
+    bytes = bytesOf(names_, "BoundaryNames", &at);
+  } else {
+    failArray(names_, "BoundaryNames: expected format ascii, binary or appended, got \"" + names_.format + "\"");
+  }
+  std::string cur;
+  for (char c : bytes) {
+    if (c == '\0') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur.push_back(c);
+    }
+  }
+  if (!cur.empty()) out.push_back(cur);
+  return out;
 }
 
 }  // namespace
