@@ -276,6 +276,12 @@ MpiEnvironment::~MpiEnvironment() {
 #endif
 }
 
+void MpiEnvironment::barrier() const {
+#ifdef ICETRAJ_HAVE_MPI
+  if (active_ && size_ > 1) MPI_Barrier(MPI_COMM_WORLD);
+#endif
+}
+
 void MpiEnvironment::abortAll([[maybe_unused]] int code) const {
 #ifdef ICETRAJ_HAVE_MPI
   if (active_ && size_ > 1) MPI_Abort(MPI_COMM_WORLD, code);

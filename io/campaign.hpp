@@ -126,6 +126,8 @@ class MpiEnvironment {
   int size() const { return size_; }
   /// Whether this build has MPI support (ICETRAJ_ENABLE_MPI).
   static bool compiled();
+  /// Waits for every rank (MPI_Barrier) when there are several; otherwise returns.
+  void barrier() const;
   /// Ends every rank (MPI_Abort) when there are several; otherwise returns.
   void abortAll(int code) const;
   /// The process count that mpirun/srun says (OMPI_COMM_WORLD_SIZE, PMI_SIZE), 1 when not

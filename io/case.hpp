@@ -25,6 +25,21 @@ struct SourceLoc {
 enum class FlowfieldType : std::uint8_t { Uniform, Analytic, Mesh };
 enum class AnalyticKind : std::uint8_t { Cylinder, Sphere };
 
+/// flowfield.generate: how to make the mesh flowfield when `file` does not exist yet (the
+/// flowgen library: gmsh mesh + potential-flow solution, cached at `file`; docs/case_files.md).
+struct FlowGenerateSpec {
+  bool enabled = false;
+  std::string geometry;                 // airfoil | wing
+  std::string section = "naca23012";    // naca23012 | glc305
+  std::string ice = "none";             // none | glaze (synthetic two-horn glaze shape)
+  double aoa = 0;                       // rad, airfoil: section pitched nose-up about its LE
+  double chord = 7.3 * 0.3048;          // m, airfoil chord
+  double speed = 0;                     // m/s, freestream along +x (required)
+  double mach = 0;                      // compressibility correction (0: incompressible)
+  std::string mesh = "coarse";          // coarse | production
+  int line = 0;                         // line of `generate` in the case file (messages)
+};
+
 struct MeshFlowSpec {                // flowfield.type: mesh (the mesh issue reads it)
   std::string file;                  // resolved relative to the case file's folder
   std::vector<std::string> velocity{"U"};  // one vector field name, or three scalar names
@@ -37,6 +52,7 @@ struct MeshFlowSpec {                // flowfield.type: mesh (the mesh issue rea
   std::string outside = "stop";      // stop | freestream
   Vec3 freestream{0, 0, 0};          // m/s
   std::vector<std::string> walls;    // empty: all walls
+  FlowGenerateSpec generate;         // made on first use when enabled
 };
 
 struct FlowfieldSpec {

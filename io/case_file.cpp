@@ -543,10 +543,51 @@ double readUnitScale(const Ctx& ctx, const Val& v, Dimension d) {
   return u.factor;
 }
 
+void parseFlowGenerate(Ctx& ctx, const Val& v, FlowGenerateSpec& g) {
+  const MapView m(ctx, v);
+  m.allowOnly({"geometry", "section", "ice", "aoa", "chord", "speed", "mach", "mesh"});
+  g.enabled = true;
+  g.line = v.line;
+  auto word = [&](const char* key, std::initializer_list<const char*> valid, std::string& out) {
+    const Val* p = m.find(key);
+    if (!p) return;
+    const std::string s = scalar(ctx, *p, "a name");
+    std::string list;
+    for (const char* w : valid) {
+      if (s == w) {
+        out = s;
+        return;
+      }
+      list += (list.empty() ? "" : ", ") + std::string(w);
+    }
+    fail(ctx, p->path, p->line, "unknown " + std::string(key) + " \"" + s + "\" (valid: " + list + ")");
+  };
+  g.geometry.clear();
+  m.require("geometry", "airfoil | wing");
+  word("geometry", {"airfoil", "wing"}, g.geometry);
+  word("section", {"naca23012", "glc305"}, g.section);
+  word("ice", {"none", "glaze"}, g.ice);
+  word("mesh", {"coarse", "production"}, g.mesh);
+  if (g.geometry == "wing") {
+    m.applicable({"geometry", "section", "ice", "speed", "mach", "mesh"}, "generate.geometry wing");
+    if (!m.find("section")) g.section = "glc305";
+  }
+  if (const Val* p = m.find("aoa")) {
+    g.aoa = readQuantity(ctx, *p, kAngle, Range::Any);
+    if (std::abs(g.aoa) > 20 * kDeg) fail(ctx, p->path, p->line, "expected an angle of attack within +-20 deg (attached potential flow)");
+  }
+  if (const Val* p = m.find("chord")) g.chord = readQuantity(ctx, *p, kLength, Range::Positive);
+  g.speed = readQuantity(ctx, m.require("speed", "the freestream speed along +x"), kVelocity, Range::Positive);
+  if (const Val* p = m.find("mach")) {
+    g.mach = readQuantity(ctx, *p, kNone, Range::NonNegative);
+    if (g.mach >= 0.7) fail(ctx, p->path, p->line, "expected a Mach number below 0.7 (Prandtl-Glauert correction)");
+  }
+}
+
 void parseFlowfield(Ctx& ctx, const Val& v, Case& c) {
   const MapView m(ctx, v);
   m.allowOnly({"type", "velocity", "kind", "radius", "center", "file", "density", "length_unit", "velocity_unit",
-               "transform", "outside", "freestream", "walls"});
+               "transform", "outside", "freestream", "walls", "generate"});
   constexpr std::array<Choice<FlowfieldType>, 3> kTypes{
       {{"uniform", FlowfieldType::Uniform}, {"mesh", FlowfieldType::Mesh}, {"analytic", FlowfieldType::Analytic}}};
   FlowfieldSpec& f = c.flowfield;
@@ -569,7 +610,7 @@ void parseFlowfield(Ctx& ctx, const Val& v, Case& c) {
     }
     case FlowfieldType::Mesh: {
       m.applicable({"type", "file", "velocity", "density", "length_unit", "velocity_unit", "transform", "outside",
-                    "freestream", "walls"},
+                    "freestream", "walls", "generate"},
                    what);
       MeshFlowSpec& mf = f.mesh;
       mf.file = readPath(ctx, m.require("file", "the CFD solution"));
@@ -616,6 +657,10 @@ void parseFlowfield(Ctx& ctx, const Val& v, Case& c) {
         } else {
           mf.walls.push_back(readString(ctx, *p, "a boundary name or a list of them"));
         }
+      }
+      if (const Val* p = m.find("generate")) {
+        parseFlowGenerate(ctx, *p, mf.generate);
+        ctx.files.pop_back();  // `file` is made on first use: it need not exist yet
       }
       break;
     }
@@ -1534,6 +1579,22 @@ std::string caseToJson(const Case& c) {
     w.beginArray();
     for (const std::string& s : m.walls) w.value(s);
     w.endArray();
+    if (m.generate.enabled) {
+      const FlowGenerateSpec& g = m.generate;
+      w.key("generate");
+      w.beginObject();
+      w.field("geometry", g.geometry);
+      w.field("section", g.section);
+      w.field("ice", g.ice);
+      if (g.geometry == "airfoil") {
+        w.field("aoa_deg", g.aoa / kDeg);
+        w.field("chord", g.chord);
+      }
+      w.field("speed", g.speed);
+      w.field("mach", g.mach);
+      w.field("mesh", g.mesh);
+      w.endObject();
+    }
   }
   w.endObject();
 

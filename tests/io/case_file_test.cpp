@@ -838,5 +838,47 @@ TEST(CaseFile, JsonEchoIsValid) {
   EXPECT_FALSE(JsonChecker("{\"a\": [1, 2,]}").ok());
 }
 
+
+// flowfield.generate (docs/case_files.md): a mesh flowfield made on first use.
+const char* const kGenerated = R"yaml(model: 3dof
+flowfield:
+  type: mesh
+  file: data/airfoil.vtu
+  generate: {geometry: airfoil, section: naca23012, ice: glaze, aoa: 4 deg, chord: 7.3 ft, speed: 220 kt}
+fragment: {length: 0.1, thickness: 0.01}
+aero: {model: flat_plate_empirical}
+)yaml";
+
+TEST(CaseFile, FlowfieldGenerateParses) {
+  const Case c = parseCase(kGenerated, "cases/a.yaml");
+  const FlowGenerateSpec& g = c.flowfield.mesh.generate;
+  EXPECT_TRUE(g.enabled);
+  EXPECT_EQ(g.geometry, "airfoil");
+  EXPECT_EQ(g.ice, "glaze");
+  EXPECT_NEAR(g.aoa, 4 * std::numbers::pi / 180, 1e-15);
+  EXPECT_NEAR(g.chord, 7.3 * 0.3048, 1e-12);
+  EXPECT_NEAR(g.speed, 220 * 1852.0 / 3600, 1e-9);
+  EXPECT_EQ(g.mesh, "coarse");
+  EXPECT_EQ(c.flowfield.mesh.file, "cases/data/airfoil.vtu");
+  EXPECT_NE(caseToJson(c).find("\"generate\""), std::string::npos);
+}
+
+TEST(CaseFile, FlowfieldGenerateErrors) {
+  auto with = [](const std::string& gen) {
+    std::string t = kGenerated;
+    const auto b = t.find("generate: {");
+    const auto e = t.find('\n', b);
+    return errorOf(t.replace(b, e - b, "generate: {" + gen + "}"));
+  };
+  EXPECT_NE(with("geometry: airfoil").find("flowfield.generate.speed: required"), std::string::npos) << with("geometry: airfoil");
+  EXPECT_NE(with("geometry: plane, speed: 10").find("unknown geometry \"plane\""), std::string::npos);
+  EXPECT_NE(with("geometry: airfoil, speed: 10, ice: rime").find("valid: none, glaze"), std::string::npos);
+  EXPECT_NE(with("geometry: airfoil, speed: 10 kg").find("expected a velocity, got \"10 kg\""), std::string::npos);
+  EXPECT_NE(with("geometry: airfoil, speed: 10, aoa: 30 deg").find("within +-20 deg"), std::string::npos);
+  EXPECT_NE(with("geometry: wing, speed: 10, aoa: 2 deg").find("does not apply to generate.geometry wing"),
+            std::string::npos);
+  EXPECT_NE(with("geometry: airfoil, speed: 10, resolution: 3").find("unknown key"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace icetraj::io
