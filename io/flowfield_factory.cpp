@@ -1,6 +1,7 @@
 #include "io/flowfield_factory.hpp"
 
 #include <cstdio>
+#include <filesystem>
 
 #include "io/mesh_readers.hpp"
 #include "kernel/error.hpp"
@@ -28,6 +29,11 @@ std::unique_ptr<kernel::FlowField> makeFlow(const Case& c) {
       mo.transform.rotate_deg = m.rotate_deg;
       mo.transform.translate = m.translate;
       mo.walls = m.walls;
+      std::error_code ec;
+      if (m.generate.enabled && !std::filesystem::is_regular_file(m.file, ec))
+        throw InputError("flowfield.file: " + m.file +
+                         " does not exist yet: flowfield.generate makes it on first use in icetraj-batch, or run "
+                         "icetraj-flowgen on the case (this program or library was built without flowgen)");
       mesh::UnstructuredMesh um = mesh::buildMesh(readMeshFile(m.file), mo);
       for (const auto& w : um.warnings()) std::fprintf(stderr, "icetraj: warning: %s: %s\n", m.file.c_str(), w.c_str());
       mesh::MeshFlowOptions fo;

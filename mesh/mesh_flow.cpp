@@ -1,12 +1,37 @@
 #include "mesh/mesh_flow.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "kernel/error.hpp"
 #include "mesh/elements.hpp"
 
 namespace icetraj::mesh {
+
+namespace {
+/// Signed distance of p outside the plane of local face f of cell c (outward normal from the
+/// face's first three nodes; 2D: the edge's outward normal in the x-y plane), and that unit normal.
+double outsideDistance(const UnstructuredMesh& m, std::int32_t c, int f, const Vec3& p, Vec3* unit_normal) {
+  std::int32_t nodes[4];
+  const int k = m.faceNodes(c, f, nodes);
+  const Vec3 a = m.node(nodes[0]), b = m.node(nodes[1]);
+  Vec3 n;
+  if (k == 2) {
+    n = {b[1] - a[1], -(b[0] - a[0]), 0};  // counterclockwise cell: the edge's right-hand side is out
+  } else {
+    const Vec3 cc = m.node(nodes[2]);
+    const Vec3 e1{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2{cc[0] - a[0], cc[1] - a[1], cc[2] - a[2]};
+    n = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+  }
+  const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (len == 0) return -std::numeric_limits<double>::infinity();
+  *unit_normal = {n[0] / len, n[1] / len, n[2] / len};
+  return ((p[0] - a[0]) * n[0] + (p[1] - a[1]) * n[1] + (p[2] - a[2]) * n[2]) / len;
+}
+}  // namespace
+
 
 using kernel::FlowQuery;
 
@@ -115,23 +140,48 @@ Vec3 MeshFlowField::velocityAt(const Vec3& p, std::int32_t hint, std::uint8_t* f
   return r.velocity;
 }
 
-int MeshFlowField::boundaryAt(const Vec3& p, std::int32_t hint) const {
-  const Location L = locator_->find(p, hint);
-  if (L.status == LocateStatus::Outside) return L.boundary;
-  if (L.status != LocateStatus::Inside) return -1;
+int MeshFlowField::boundaryAt(const Vec3& p, std::int32_t hint) const { return hullFaceAt(p, hint).boundary; }
+
+MeshFlowField::HullFace MeshFlowField::hullFaceAt(const Vec3& p, std::int32_t hint) const {
+  const UnstructuredMesh& m = *mesh_;
+  Location L = locator_->find(p, hint);
+  HullFace h;
+  if (L.status == LocateStatus::Outside) {
+    h.boundary = L.boundary;
+    if (L.boundary < 0 || L.cell < 0) return h;
+    // Of the hull cell's faces on that boundary, the one whose plane p is farthest outside of...
+    double best = -std::numeric_limits<double>::infinity();
+    Vec3 normal{0, 0, 0};
+    for (int f = 0; f < m.faceCount(L.cell); ++f) {
+      const std::int32_t nb = m.neighbour(L.cell, f);
+      if (!UnstructuredMesh::isBoundary(nb) || UnstructuredMesh::boundaryIndex(nb) != L.boundary) continue;
+      Vec3 n;
+      const double d = outsideDistance(m, L.cell, f, p, &n);
+      if (h.face < 0 || d > best) best = d, h.cell = L.cell, h.face = f, normal = n;
+    }
+    if (h.face < 0 || !(best > 0)) return h;
+    // ... but the walk may have left through a face next to the one under p (p near an edge):
+    // p moved back onto the wall along that face's normal, just inside, is in the cell under p.
+    const double back = best * (1 + 1e-9);
+    const Vec3 q{p[0] - back * normal[0], p[1] - back * normal[1], p[2] - back * normal[2]};
+    const Location Q = locator_->find(q, L.cell);
+    if (Q.status != LocateStatus::Inside) return h;
+    L = Q;
+  } else if (L.status != LocateStatus::Inside) {
+    return h;
+  }
   // On the hull (an impact point located to round-off lies on the wall, inside its cell): the
   // hull face of the cell that p is closest to, if within kOnHull of it (parametric).
   constexpr double kOnHull = 1e-6;
-  const UnstructuredMesh& m = *mesh_;
   double v[elements::kMaxFaces];
   elements::faceViolations(m.cellType(L.cell), L.xi, v);
-  int best = -1;
   double best_v = -kOnHull;
   for (int f = 0; f < m.faceCount(L.cell); ++f) {
     const std::int32_t nb = m.neighbour(L.cell, f);
-    if (UnstructuredMesh::isBoundary(nb) && v[f] >= best_v) best_v = v[f], best = UnstructuredMesh::boundaryIndex(nb);
+    if (UnstructuredMesh::isBoundary(nb) && v[f] >= best_v)
+      best_v = v[f], h.boundary = UnstructuredMesh::boundaryIndex(nb), h.cell = L.cell, h.face = f;
   }
-  return best;
+  return h;
 }
 
 }  // namespace icetraj::mesh

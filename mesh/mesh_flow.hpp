@@ -57,6 +57,17 @@ class MeshFlowField final : public kernel::FlowField {
   /// known. For impact tallies (mesh().boundaryName(b)) at an impact point located by the kernel.
   int boundaryAt(const Vec3& p, std::int32_t hint = -1) const;
 
+  /// A hull face: local face `face` of `cell`, on boundary `boundary` (all -1: none).
+  struct HullFace {
+    int boundary = -1;
+    std::int32_t cell = -1;
+    int face = -1;
+  };
+  /// The hull face an impact point p lies on or behind (for the wall-impact tallies): as
+  /// boundaryAt(), and of the hull faces of that boundary on the cell found, the one p is most
+  /// outside of (or, inside a cell, within 1e-6 parametric of).
+  HullFace hullFaceAt(const Vec3& p, std::int32_t hint = -1) const;
+
   const UnstructuredMesh& mesh() const { return *mesh_; }
   const CellLocator& locator() const { return *locator_; }
   const MeshFlowOptions& options() const { return opt_; }

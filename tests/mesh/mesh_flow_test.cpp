@@ -239,3 +239,50 @@ TEST(MeshFlow, IntegratorInAMeshFlowfield) {
 
 }  // namespace
 }  // namespace icetraj::mesh
+
+namespace icetraj::mesh {
+namespace {
+
+// The face an impact lands on (wall-impact tallies): for points just behind the wall z = 0 and
+// points on it, the hull face found is on the wall, lies in z = 0 and contains the point's (x, y).
+TEST(MeshFlow, HullFaceAtFindsTheFaceUnderThePoint) {
+  BlockSpec s;
+  s.nx = s.ny = s.nz = 5;
+  s.mix = BlockMix::Mixed;
+  RawMesh raw = blockMesh(s);
+  MeshOptions geometry_only;
+  geometry_only.velocity.clear();
+  const MeshFlowField f(buildMesh(raw, geometry_only));
+  const UnstructuredMesh& m = f.mesh();
+  const int wall = m.findBoundary("wall");
+  ASSERT_GE(wall, 0);
+  std::uint64_t state = 12345;
+  auto uniform = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return double(state >> 11) * 0x1.0p-53;
+  };
+  for (int i = 0; i < 200; ++i) {
+    const double x = 0.02 + 0.96 * uniform(), y = 0.02 + 0.96 * uniform();
+    for (double z : {-1e-3, 0.0}) {
+      const MeshFlowField::HullFace h = f.hullFaceAt({x, y, z});
+      ASSERT_EQ(h.boundary, wall) << x << " " << y << " " << z;
+      ASSERT_GE(h.cell, 0);
+      ASSERT_EQ(m.neighbour(h.cell, h.face), -1 - wall);
+      std::int32_t nodes[4];
+      const int k = m.faceNodes(h.cell, h.face, nodes);
+      double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
+      for (int j = 0; j < k; ++j) {
+        EXPECT_NEAR(m.node(nodes[j])[2], 0.0, 1e-12);
+        for (int a = 0; a < 2; ++a) lo[a] = std::min(lo[a], m.node(nodes[j])[a]), hi[a] = std::max(hi[a], m.node(nodes[j])[a]);
+      }
+      // The block's faces are axis-aligned squares or triangles of them: the point is in the box.
+      EXPECT_TRUE(x >= lo[0] - 1e-12 && x <= hi[0] + 1e-12 && y >= lo[1] - 1e-12 && y <= hi[1] + 1e-12)
+          << x << " " << y << " face box " << lo[0] << ".." << hi[0] << ", " << lo[1] << ".." << hi[1];
+    }
+  }
+  // Inside, away from the hull: no face.
+  EXPECT_EQ(f.hullFaceAt({0.5, 0.5, 0.5}).boundary, -1);
+}
+
+}  // namespace
+}  // namespace icetraj::mesh
