@@ -26,12 +26,14 @@
 
 #include "io/aero_csv.hpp"
 #include "io/flowfield_factory.hpp"
+#include "io/impact_tally.hpp"
 #include "io/case_file.hpp"
 #include "io/outputs.hpp"
 #include "io/sampling.hpp"
 #include "io/surface_file.hpp"
 #include "io/tally.hpp"
 #include "kernel/atmosphere.hpp"
+#include "mesh/mesh_flow.hpp"
 #include "kernel/error.hpp"
 #include "kernel/mass_properties.hpp"
 #include "kernel/rotation.hpp"
@@ -824,6 +826,14 @@ struct StopRule {
 std::string jsonNum(double x) { return std::isfinite(x) ? formatDouble(x) : "null"; }
 
 /// summary.json's text with the adaptive-stop fields added before its closing brace.
+/// summary.json text with `"key": json` added as its last member.
+std::string withMember(std::string summary, const std::string& key, const std::string& json) {
+  const std::size_t end = summary.rfind("\n}");
+  ICETRAJ_CHECK(end != std::string::npos, "summary.json text without its closing brace");
+  summary.insert(end, ",\n  \"" + key + "\": " + json);
+  return summary;
+}
+
 std::string withStopFields(std::string summary, const Case& c, const CampaignResult& res, std::int64_t hits) {
   const std::size_t end = summary.rfind("\n}");
   ICETRAJ_CHECK(end != std::string::npos, "summary.json text without its closing brace");
@@ -1253,6 +1263,12 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
     info.processes = res.processes;
     std::string summary = summaryJson(c, caseToJson(c), tally, info);
     if (kept > 0) summary = withRunRate(std::move(summary), rows - std::min(kept, rows), res.wall_time_s);
+    if (const auto* mesh_flow = dynamic_cast<const mesh::MeshFlowField*>(&setup.flow())) {
+      // Wall impacts per face (impacts.vtu) and per boundary name (summary.json).
+      const ImpactTally impacts = tallyImpacts(*mesh_flow, res.samples);
+      writeImpactsVtu((dir / "impacts.vtu").string(), *mesh_flow, impacts);
+      summary = withMember(std::move(summary), "impacts", impactsJson(impacts));
+    }
     writeFileAtomic(dir / "summary.json", withStopFields(std::move(summary), c, res, stop_hits));
     writeTrajectories(c.output.dir, res.trajectories, c.model);
     ck.samples_done = rows;

@@ -24,6 +24,12 @@
 #include <vector>
 
 #include "io/case_file.hpp"
+#include "io/impact_tally.hpp"
+#include "io/mesh_readers.hpp"
+#include "io/write_vtu.hpp"
+#include "mesh/block_mesh.hpp"
+#include "mesh/mesh.hpp"
+#include "mesh/mesh_flow.hpp"
 #include "io/outputs.hpp"
 #include "io/sampling.hpp"
 #include "io/tally.hpp"
@@ -1098,4 +1104,68 @@ TEST(CampaignProgress, LinesOnAPipeAndSilenceWithQuiet) {
   fs::remove_all(base);
 }
 
+}  // namespace icetraj::io
+
+namespace icetraj::io {
+namespace {
+
+// Wall impacts in a mesh flowfield: fragments dropped in vacuum onto the wall y = 0 of a 2D mesh
+// from x0 ~ U(0.05, 0.95) all strike it at x0; the tally puts each on the wall edge that holds
+// x0, the per-boundary count in summary.json is the sample count, and impacts.vtu is written.
+TEST(CampaignImpacts, DroppedFragmentsAreTalliedOnTheFaceUnderThem) {
+  const fs::path dir = freshDir("impacts");
+  mesh::RawMesh raw = mesh::planarMesh(10, 4, {0, 0, 0}, {1, 1, 0}, 0.0, 7);
+  const double a[3] = {0, 0, 0};
+  const double G[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  mesh::addLinearField(raw, "U", 3, a, G, false);
+  writeVtu((dir / "box.vtu").string(), raw);
+  const std::string text = "units: si\nmodel: 3dof\nflowfield: {type: mesh, file: " + (dir / "box.vtu").string() +
+                           R"yaml(}
+gravity: [0, -9.80665, 0]
+fragment: {shape: square_plate, length: 0.01, thickness: 0.001}
+aero: {model: none}
+release: {position: [0.5, 0.5, 0]}
+integration: {dt: 1e-3, t_max: 2}
+monte_carlo:
+  samples: 500
+  seed: 5
+  vary:
+    release.position[0]: {uniform: [0.05, 0.95]}
+output: {trajectories: 0, plots: false, dir: )yaml" + (dir / "out").string() + "}\n";
+  const Case c = parseCase(text, (dir / "case.yaml").string());
+  CampaignOptions o = memoryOnly(2, 64);
+  o.write_outputs = true;
+  const CampaignResult r = runCampaign(c, o);
+  ASSERT_EQ(r.samples.size(), 500u);
+  std::vector<int> expected(10, 0);
+  for (const auto& s : r.samples) {
+    ASSERT_EQ(s.status, ik::Status::Impact) << s.sample;
+    EXPECT_NEAR(s.position[1], 0.0, 1e-9);
+    ++expected[std::min(9, int(s.varied[0] * 10))];
+  }
+  // The same tally the campaign wrote, recomputed here to look at each face.
+  mesh::MeshOptions mo;
+  const auto flow = std::make_unique<mesh::MeshFlowField>(mesh::buildMesh(readVtu((dir / "box.vtu").string()), mo));
+  const ImpactTally t = tallyImpacts(*flow, r.samples);
+  ASSERT_EQ(t.boundaries.size(), 1u);
+  EXPECT_EQ(t.boundaries[0].name, "wall");
+  EXPECT_EQ(t.boundaries[0].impacts, 500);
+  EXPECT_EQ(t.unassigned, 0);
+  std::vector<int> got(10, 0);
+  for (const auto& [face, count] : t.faces) {
+    std::int32_t nodes[4];
+    flow->mesh().faceNodes(face.first, face.second, nodes);
+    const double xm = 0.5 * (flow->mesh().node(nodes[0])[0] + flow->mesh().node(nodes[1])[0]);
+    got[std::min(9, int(xm * 10))] += int(count);
+  }
+  EXPECT_EQ(got, expected);
+  const std::string summary = slurp(dir / "out" / "summary.json");
+  EXPECT_NE(summary.find("\"impacts\": {\"samples\": 500, \"unassigned\": 0, \"boundaries\": [{\"name\": \"wall\", "
+                         "\"impacts\": 500, \"probability\": 1}]}"),
+            std::string::npos)
+      << summary;
+  EXPECT_TRUE(fs::is_regular_file(dir / "out" / "impacts.vtu"));
+}
+
+}  // namespace
 }  // namespace icetraj::io
