@@ -11,6 +11,7 @@
 #include "io/campaign.hpp"
 #include "io/case_file.hpp"
 #include "kernel/error.hpp"
+#include "io/flowfield_cache.hpp"
 
 namespace {
 
@@ -108,6 +109,11 @@ int main(int argc, char** argv) {
   if (mpi.rank() != 0) opt.quiet = true;
   try {
     const icetraj::io::Case c = icetraj::io::loadCase(case_file);
+    // A flowfield made on first use (flowfield.generate): rank 0 runs icetraj-flowgen (which
+    // loads gmsh; this program does not), the others wait.
+    if (mpi.rank() == 0 && !icetraj::io::flowfieldGenerationReason(c).empty())
+      icetraj::io::runFlowfieldGenerator(case_file);
+    mpi.barrier();
     const icetraj::io::CampaignResult r = icetraj::io::runCampaign(c, opt);
     if (mpi.rank() == 0) report(c, r, opt.out_dir.value_or(c.output.dir));
     return 0;
