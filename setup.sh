@@ -25,6 +25,8 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@"
+# MPI on: icetraj-batch runs under mpirun (and as one process without it); tests/mpi.cmake then
+# runs the 1-vs-2-rank comparisons.
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DICETRAJ_ENABLE_MPI=ON "$@"
 cmake --build build -j "$(nproc)"
 echo "setup.sh: built. Try: build/tools/icetraj-batch cases/uniform_2d_square.yaml"

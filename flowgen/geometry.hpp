@@ -16,7 +16,8 @@ using Point2 = std::array<double, 2>;
 struct Section {
   std::vector<Point2> points;
   int trailing_edge = 0;  // index of the trailing-edge point (0 by the ordering above)
-  int leading_edge = 0;   // index of the leading-edge point (smallest x)
+  int leading_edge = 0;   // index of the leading-edge point (smallest x; for naca23012() the mean
+                          // line's origin (0, 0), 0.0007 chord behind the cambered nose's smallest x)
 };
 
 /// NACA 23012 (five-digit "230" mean line, 12% thickness, closed trailing edge -0.1036),
@@ -31,6 +32,8 @@ Section glc305();
 /// (LEWICE output is not public: this is NOT LEWICE). Horns grow along directions at
 /// +-horn_angle from the chord line, out from the leading-edge region; the ice is the union of
 /// the clean section and the horned cap, so the result is again one closed contour.
+/// The ice is laid along the outward normals of the clean contour (geometry.cpp says how), so
+/// each horn stands on the clean surface where that surface faces the horn direction.
 struct GlazeIce {
   double horn_height = 0.035;    // horn length, fraction of the chord (upper horn)
   double lower_horn_height = 0.025;  // lower horn length, fraction of the chord
@@ -38,8 +41,13 @@ struct GlazeIce {
   double lower_horn_angle_deg = 30;  // lower horn direction below the chord line (deg)
   double spread = 0.03;          // extent of the iced region along each surface (x/c) from the LE
   double horn_width = 0.012;     // horn thickness at its base (fraction of chord)
+  double base_thickness = 0.006; // ice thickness between the horns (stagnation region), fraction of chord
 };
+/// Throws icetraj::InputError for parameters that do not give one simple closed contour.
 Section addGlazeIce(const Section& clean, const GlazeIce& ice);
+
+/// Signed area of the contour (shoelace), unit chord: positive when counterclockwise.
+double signedArea(const Section& section);
 
 /// The GLC-305 swept wing (thesis 3.1.3): streamwise sections, linear twist about the leading edge.
 struct Planform {
@@ -54,6 +62,15 @@ struct Planform {
   std::array<double, 3> leadingEdge(double z) const;
   double chord(double z) const;
   double twistDeg(double z) const;
+  /// The unit-chord section point p at span station z in airplane axes: scaled by chord(z),
+  /// rotated nose-up by twistDeg(z) about the leading edge (negative twist: trailing edge up).
+  std::array<double, 3> sectionPoint(double z, const Point2& p) const;
+  /// Derived planform facts (thesis 3.1.3 quotes them: TE sweep 15.6 deg, 7.3 ft^2, MAC 18.72 in
+  /// at 25.74 in from the root).
+  double trailingEdgeSweepDeg() const;
+  double area() const;                   // half wing, m^2
+  double meanAerodynamicChord() const;   // m
+  double meanAerodynamicChordStation() const;  // m from the root
 };
 
 }  // namespace icetraj::flowgen

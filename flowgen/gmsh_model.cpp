@@ -23,6 +23,30 @@ bool cellTypeOf(int gmsh_type, mesh::CellType& t) {
     default: return false;
   }
 }
+
+/// Removes nodes that no cell uses (geometry points such as arc centres), renumbering the cells
+/// and boundary faces: buildMesh() would only warn about them, the solver would carry them.
+void dropUnusedNodes(mesh::RawMesh& raw) {
+  const std::size_t n = raw.nodeCountTotal();
+  std::vector<std::int64_t> map(n, -1);
+  for (std::int64_t v : raw.connectivity) map[std::size_t(v)] = 0;
+  std::int64_t next = 0;
+  std::vector<double> pts;
+  pts.reserve(raw.points.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (map[i] < 0) continue;
+    map[i] = next++;
+    pts.insert(pts.end(), raw.points.begin() + 3 * i, raw.points.begin() + 3 * i + 3);
+  }
+  if (std::size_t(next) == n) return;
+  raw.points = std::move(pts);
+  for (std::int64_t& v : raw.connectivity) v = map[std::size_t(v)];
+  for (mesh::BoundarySet& b : raw.boundaries)
+    for (std::int64_t& v : b.connectivity) {
+      if (map[std::size_t(v)] < 0) throw InputError(raw.source + ": boundary set " + b.name + " has a node no cell uses");
+      v = map[std::size_t(v)];
+    }
+}
 }  // namespace
 
 GmshSession::GmshSession(const std::string& model_name, int verbosity) {
@@ -45,7 +69,8 @@ mesh::RawMesh rawMeshFromGmsh(int dim, const std::string& source) {
 
   std::vector<std::size_t> node_tags;
   std::vector<double> coord, param;
-  gmsh::model::mesh::getNodes(node_tags, coord, param, -1, -1, /*includeBoundary=*/true, /*returnParametricCoord=*/false);
+  // Each node once (it belongs to one entity); includeBoundary would repeat the entities' boundary nodes.
+  gmsh::model::mesh::getNodes(node_tags, coord, param, -1, -1, /*includeBoundary=*/false, /*returnParametricCoord=*/false);
   std::unordered_map<std::size_t, std::int64_t> index;
   index.reserve(node_tags.size());
   raw.points.resize(node_tags.size() * 3);
@@ -95,6 +120,7 @@ mesh::RawMesh rawMeshFromGmsh(int dim, const std::string& source) {
     for (int ent : entities) append(gdim, ent, set.types, set.offsets, set.connectivity);
     raw.boundaries.push_back(std::move(set));
   }
+  dropUnusedNodes(raw);
   return raw;
 }
 

@@ -140,3 +140,20 @@ target_link_libraries(docs_embedding_example PRIVATE icetraj::kernel icetraj_war
 add_test(NAME docs_embedding_example COMMAND docs_embedding_example)
 set_tests_properties(docs_embedding_example PROPERTIES LABELS docs PASS_REGULAR_EXPRESSION "^crossed after [0-9]+ steps")
 include(${CMAKE_CURRENT_LIST_DIR}/mpi.cmake)
+
+# Flowfields made on first use (flowfield.generate; flowgen): a coarse airfoil and a coarse iced
+# wing are generated afresh (the data folder is emptied first), then flown through.
+if(TARGET icetraj::flowgen)
+  set(ICETRAJ_FLOWGEN_CASES ${PROJECT_BINARY_DIR}/flowgen_cases)
+  set(ICETRAJ_FLOWGEN_DATA ${ICETRAJ_FLOWGEN_CASES}/data)
+  foreach(n airfoil_coarse wing_coarse_mc)
+    configure_file(${CMAKE_CURRENT_SOURCE_DIR}/flowgen_cases/${n}.yaml.in ${ICETRAJ_FLOWGEN_CASES}/${n}.yaml @ONLY)
+    configure_file(${CMAKE_CURRENT_SOURCE_DIR}/flowgen_cases/${n}.expect ${ICETRAJ_FLOWGEN_CASES}/${n}.expect COPYONLY)
+  endforeach()
+  add_test(NAME flowgen_clean_data COMMAND ${CMAKE_COMMAND} -E rm -rf ${ICETRAJ_FLOWGEN_DATA})
+  set_tests_properties(flowgen_clean_data PROPERTIES FIXTURES_SETUP flowgen_data LABELS "smoke;flowgen")
+  foreach(n airfoil_coarse wing_coarse_mc)
+    icetraj_smoke_test(generated_${n} ${n} DIR ${ICETRAJ_FLOWGEN_CASES})
+    set_tests_properties(smoke_generated_${n} PROPERTIES FIXTURES_REQUIRED flowgen_data LABELS "smoke;flowgen" TIMEOUT 300)
+  endforeach()
+endif()

@@ -1,0 +1,52 @@
+# Thesis section 6.2.2.1 (Fig 6.20) and 6.2.2.2 (Fig 6.22): 4-DOF trajectory of the 5.13 x 5.13 x 1.44 in square plate
+# shed at 50% semispan of the clean GLC-305 swept wing at 0 deg AOA, damped (Cdamp 0.0166 lbf ft s); initial
+# orientation 0.6 rad from the -x axis (delta = 180 deg - 34.38 deg), rotation about z (the span).
+# Axes: the half wing stands on the tunnel's reflection plane as in the WSU 7 x 10 ft tunnel
+# (thesis 3.1.3): x downstream (air at 146 mph = 65.2 m/s along +x), z up the span from the root
+# (z = 0, the symmetry plane), y normal to the chord plane (the thesis' "lateral" direction:
+# its y-displacements are away from (+) or toward the wing), so gravity is -z. Root leading edge
+# at the origin; the 50% semispan leading edge is at x = 30 in tan 28 deg = 1.3293 ft, z = 2.5 ft.
+# Release: 0.22 ft ahead of and 0.2 ft off that leading edge (thesis Fig 6.18); trajectories end
+# 9 ft downstream of the release (x = 10.109 ft; the thesis' "x from 1 to 10 ft").
+# Flowfield: made on first use by flowfield.generate (icetraj-flowgen): the GLC-305 wing (28 deg
+# leading-edge sweep, 60 in semispan, taper 0.4, 4 deg washout), meshed with gmsh (tetrahedra
+# with prism layers at the wing), incompressible potential flow solved on it (docs/geometry.md).
+# The thesis used FLUENT solutions of the wing with its streamlined body: we model neither the
+# body nor the tunnel walls (a large box far field) nor viscosity. Sea-level standard air.
+schema: 1
+name: 4-DOF square plate, clean GLC-305 wing, damped (thesis 6.2.2)
+units: us
+model: 4dof
+atmosphere:
+  pressure_altitude: 0 ft
+  temperature: 15 degC
+flowfield:
+  type: mesh
+  file: data/wing_clean.vtu
+  generate: {geometry: wing, section: glc305, ice: none, speed: 65.2 m/s, mesh: production}
+  velocity: U
+  outside: freestream
+  freestream: [65.2 m/s, 0, 0]
+gravity: [0, 0, -32.174]
+fragment:
+  shape: square_plate
+  length: 5.13 in
+  thickness: 1.44 in
+  density: 1.7793 slug/ft^3
+aero:
+  model: flat_plate_empirical
+  damping: 0.0166 lbf*ft*s
+release:
+  position: [1.1093 ft, 0.2 ft, 2.5 ft]
+  orientation: 145.62 deg
+integration:
+  dt: 1e-4 s
+  t_max: 2 s
+stop:
+  plane: {axis: x, at: 10.1093 ft}
+  on_impact: true
+output:
+  dir: out/wing_clean
+  trajectories: 1
+  footprint_bins: [0.1 ft, 0.1 ft]
+  plots: true
