@@ -57,18 +57,21 @@ std::string generateFlowfield(const io::FlowGenerateSpec& spec, const std::strin
   PotentialOptions po;
   po.freestream = {spec.speed, 0, 0};
   po.mach = spec.mach;
+  po.kutta = spec.lift;
   if (spec.geometry == "airfoil") {
     AirfoilMeshSpec a;
     a.section = section;
     a.chord = spec.chord;
     a.aoa_deg = spec.aoa / kDeg;
     a.size = size;
+    a.wake = spec.lift;
     raw = meshAirfoil(a);
     po.reference_chord = spec.chord;
   } else if (spec.geometry == "wing") {
     WingMeshSpec w;
     w.section = section;
     w.size = size;
+    w.wake = spec.lift;  // the wake sheet carries the spanwise circulation
     raw = meshWing(w);
     // Reference: the mean aerodynamic chord and the semispan (thesis 3.1.3).
     po.reference_chord = 18.72 * 0.0254;
@@ -114,7 +117,8 @@ std::string generateFlowfield(const io::FlowGenerateSpec& spec, const std::strin
     j << "  \"ice_note\": \"synthetic two-horn glaze shape (flowgen::GlazeIce defaults), representative of a "
          "22.5-minute glaze accretion; not LEWICE output\",\n";
   if (spec.geometry == "airfoil") j << "  \"aoa_deg\": " << num(spec.aoa / kDeg) << ",\n  \"chord_m\": " << num(spec.chord) << ",\n";
-  j << "  \"freestream_m_s\": [" << num(spec.speed) << ", 0, 0],\n  \"mach_correction\": " << num(spec.mach) << ",\n";
+  j << "  \"freestream_m_s\": [" << num(spec.speed) << ", 0, 0],\n  \"mach_correction\": " << num(spec.mach)
+    << ",\n  \"lifting\": " << (r.lifting ? "true" : "false") << ",\n";
   j << "  \"mesh\": {\"size\": " << jsonString(spec.mesh) << ", \"nodes\": " << raw.nodeCountTotal()
     << ", \"cells\": " << raw.cellCount() << ", \"cell_types\": {";
   bool first = true;
@@ -133,7 +137,15 @@ std::string generateFlowfield(const io::FlowGenerateSpec& spec, const std::strin
   j << "  \"solve\": {\"method\": \"potential flow, finite elements, CHOLMOD\", \"unknowns\": " << r.unknowns
     << ", \"factor_nonzeros\": " << r.nonzeros_factor << ", \"residual\": " << num(r.residual)
     << ", \"lift_coefficient\": " << num(r.lift_coefficient) << ", \"circulation_m2_s\": " << num(r.circulation)
-    << ", \"reference_chord_m\": " << num(po.reference_chord) << ", \"wall_time_s\": " << num(solve_s) << "},\n";
+    << ", \"reference_chord_m\": " << num(po.reference_chord) << ", \"cg_iterations\": " << r.cg_iterations
+    << ", \"wall_time_s\": " << num(solve_s);
+  if (!r.span_circulation.empty()) {
+    j << ", \"span_circulation_m2_s\": [";
+    for (std::size_t k = 0; k < r.span_circulation.size(); ++k) j << (k ? ", " : "") << num(r.span_circulation[k]);
+    j << "]";
+  }
+  if (!r.note.empty()) j << ", \"note\": " << jsonString(r.note);
+  j << "},\n";
   j << "  \"units\": {\"length\": \"m\", \"velocity\": \"m/s\"},\n  \"wall_time_s\": " << num(seconds(t0)) << "\n}\n";
   const std::string json = j.str();
   io::writeFileAtomic(vtu_path + ".json", json);

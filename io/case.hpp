@@ -36,6 +36,7 @@ struct FlowGenerateSpec {
   double chord = 7.3 * 0.3048;          // m, airfoil chord
   double speed = 0;                     // m/s, freestream along +x (required)
   double mach = 0;                      // compressibility correction (0: incompressible)
+  bool lift = true;                     // circulation by the Kutta condition (wake cut / sheet)
   std::string mesh = "coarse";          // coarse | production
   int line = 0;                         // line of `generate` in the case file (messages)
 };

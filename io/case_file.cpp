@@ -545,7 +545,7 @@ double readUnitScale(const Ctx& ctx, const Val& v, Dimension d) {
 
 void parseFlowGenerate(Ctx& ctx, const Val& v, FlowGenerateSpec& g) {
   const MapView m(ctx, v);
-  m.allowOnly({"geometry", "section", "ice", "aoa", "chord", "speed", "mach", "mesh"});
+  m.allowOnly({"geometry", "section", "ice", "aoa", "chord", "speed", "mach", "mesh", "lift"});
   g.enabled = true;
   g.line = v.line;
   auto word = [&](const char* key, std::initializer_list<const char*> valid, std::string& out) {
@@ -569,7 +569,7 @@ void parseFlowGenerate(Ctx& ctx, const Val& v, FlowGenerateSpec& g) {
   word("ice", {"none", "glaze"}, g.ice);
   word("mesh", {"coarse", "production"}, g.mesh);
   if (g.geometry == "wing") {
-    m.applicable({"geometry", "section", "ice", "speed", "mach", "mesh"}, "generate.geometry wing");
+    m.applicable({"geometry", "section", "ice", "speed", "mach", "mesh", "lift"}, "generate.geometry wing");
     if (!m.find("section")) g.section = "glc305";
   }
   if (const Val* p = m.find("aoa")) {
@@ -577,6 +577,7 @@ void parseFlowGenerate(Ctx& ctx, const Val& v, FlowGenerateSpec& g) {
     if (std::abs(g.aoa) > 20 * kDeg) fail(ctx, p->path, p->line, "expected an angle of attack within +-20 deg (attached potential flow)");
   }
   if (const Val* p = m.find("chord")) g.chord = readQuantity(ctx, *p, kLength, Range::Positive);
+  if (const Val* p = m.find("lift")) g.lift = readBool(ctx, *p);
   g.speed = readQuantity(ctx, m.require("speed", "the freestream speed along +x"), kVelocity, Range::Positive);
   if (const Val* p = m.find("mach")) {
     g.mach = readQuantity(ctx, *p, kNone, Range::NonNegative);
@@ -1119,7 +1120,9 @@ void parseVary(const Ctx& ctx, const Val& v, Case& c, MonteCarloSpec& mc) {
     if (dm.entries().size() != 1)
       fail(ctx, dv.path, dv.line,
            "expected one distribution: " + dist_forms + ", got " + std::to_string(dm.entries().size()));
-    const auto& [dname, pv] = dm.entries().front();
+    // Not a structured binding: clang before 16 cannot capture those in the lambdas below.
+    const std::string& dname = dm.entries().front().first;
+    const Val& pv = dm.entries().front().second;
     bool known = false;
     for (const auto& ch : kDists)
       if (ch.name == dname) {
@@ -1592,6 +1595,7 @@ std::string caseToJson(const Case& c) {
       }
       w.field("speed", g.speed);
       w.field("mach", g.mach);
+      w.field("lift", g.lift);
       w.field("mesh", g.mesh);
       w.endObject();
     }

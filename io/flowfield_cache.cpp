@@ -46,7 +46,7 @@ std::string quoted(const std::string& s) {
 
 std::string flowfieldRecipeKey(const FlowGenerateSpec& s) {
   std::string k = "geometry=" + s.geometry + ";section=" + s.section + ";ice=" + s.ice + ";mesh=" + s.mesh +
-                  ";speed=" + num(s.speed) + ";mach=" + num(s.mach);
+                  ";speed=" + num(s.speed) + ";mach=" + num(s.mach) + ";lift=" + (s.lift ? "1" : "0");
   if (s.geometry == "airfoil") k += ";aoa_deg=" + num(s.aoa * 180 / std::numbers::pi) + ";chord=" + num(s.chord);
   return k;
 }
