@@ -480,37 +480,56 @@ KuttaSamples sampleTrailingEdge(const RawMesh& m, const detail::CutJumps& cut, c
 }
 
 /**
- * 3D Kutta condition, one equation per station: |u_k|^2 = |l_k|^2 with u_k = a0_k + sum_j G_j a1_kj
- * (upper TE velocity) and l_k likewise, written (u_k - l_k) . (u_k + l_k) = 0 and solved by Picard
- * iteration on the mean TE velocity m_k = (u_k + l_k) / 2 (first m_k = U): each step is the dense
- * linear system sum_j (a1_kj - b1_kj) . m_k G_j = -(a0_k - b0_k) . m_k.
+ * 3D Kutta condition, one equation per station: equal pressure on both sides of the trailing edge,
+ * F_k = |u_k|^2 - |l_k|^2 = 0, with u_k = a0_k + sum_j G_j a1_kj (upper TE velocity) and l_k
+ * likewise. Start: the condition linearised about the freestream, (u_k - l_k) . U = 0 (exact in
+ * 2D-like flow); then Newton, dF_k/dG_j = 2 (u_k . a1_kj - l_k . b1_kj), halving the step until |F|
+ * falls. (Picard on the mean TE velocity m_k = (u_k + l_k) / 2 oscillates and diverges on the
+ * coarse GLC-305 wing with all 149 stations; Newton converges in a few steps.)
  */
 std::vector<double> kuttaCirculations3D(const KuttaSamples& s, const Vec3& U) {
   const int n = static_cast<int>(s.a0.size());
-  std::vector<Vec3> mean(n, U);
-  Eigen::VectorXd G = Eigen::VectorXd::Zero(n);
-  for (int it = 0; it < 30; ++it) {
-    Eigen::MatrixXd M(n, n);
-    Eigen::VectorXd r(n);
+  std::vector<Vec3> u(n), l(n);
+  auto residual = [&](const Eigen::VectorXd& G) {
+    Eigen::VectorXd F(n);
     for (int k = 0; k < n; ++k) {
-      Vec3 d0;
-      for (int a = 0; a < 3; ++a) d0[a] = s.a0[k][a] - s.b0[k][a];
-      r(k) = -dot(d0, mean[k]);
-      for (int j = 0; j < n; ++j) {
-        Vec3 d1;
-        for (int a = 0; a < 3; ++a) d1[a] = s.a1[k][j][a] - s.b1[k][j][a];
-        M(k, j) = dot(d1, mean[k]);
-      }
-    }
-    const Eigen::VectorXd next = M.partialPivLu().solve(r);
-    const double change = (next - G).cwiseAbs().maxCoeff(), size = next.cwiseAbs().maxCoeff();
-    G = next;
-    for (int k = 0; k < n; ++k)
       for (int a = 0; a < 3; ++a) {
-        double u = s.a0[k][a], l = s.b0[k][a];
-        for (int j = 0; j < n; ++j) u += G(j) * s.a1[k][j][a], l += G(j) * s.b1[k][j][a];
-        mean[k][a] = 0.5 * (u + l);
+        u[k][a] = s.a0[k][a], l[k][a] = s.b0[k][a];
+        for (int j = 0; j < n; ++j) u[k][a] += G(j) * s.a1[k][j][a], l[k][a] += G(j) * s.b1[k][j][a];
       }
+      F(k) = dot(u[k], u[k]) - dot(l[k], l[k]);
+    }
+    return F;
+  };
+  Eigen::MatrixXd M(n, n);
+  Eigen::VectorXd r(n);
+  for (int k = 0; k < n; ++k) {
+    Vec3 d0;
+    for (int a = 0; a < 3; ++a) d0[a] = s.a0[k][a] - s.b0[k][a];
+    r(k) = -dot(d0, U);
+    for (int j = 0; j < n; ++j) {
+      Vec3 d1;
+      for (int a = 0; a < 3; ++a) d1[a] = s.a1[k][j][a] - s.b1[k][j][a];
+      M(k, j) = dot(d1, U);
+    }
+  }
+  Eigen::VectorXd G = M.partialPivLu().solve(r);
+  Eigen::VectorXd F = residual(G);  // also sets u, l at G
+  for (int it = 0; it < 50; ++it) {
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j) {
+        double d = 0;
+        for (int a = 0; a < 3; ++a) d += u[k][a] * s.a1[k][j][a] - l[k][a] * s.b1[k][j][a];
+        M(k, j) = 2 * d;
+      }
+    const Eigen::VectorXd step = M.partialPivLu().solve(-F);
+    if (!step.allFinite()) break;
+    double t = 1;
+    Eigen::VectorXd trial = G + step, Ft = residual(trial);
+    for (int h = 0; h < 30 && !(Ft.norm() < F.norm()); ++h) t *= 0.5, trial = G + t * step, Ft = residual(trial);
+    if (!(Ft.norm() < F.norm())) break;
+    const double change = t * step.cwiseAbs().maxCoeff(), size = trial.cwiseAbs().maxCoeff();
+    G = trial, F = Ft;
     if (!(change > 1e-12 * size)) break;
   }
   return std::vector<double>(G.data(), G.data() + n);
@@ -538,7 +557,7 @@ PotentialResult solvePotential(const RawMesh& m, const PotentialOptions& options
       cut2d = detail::buildWakeCut(m, *wake, around, bn.on_wall, bn.on_farfield);
       cut = &cut2d->jumps;
     } else {
-      sheet = detail::buildWakeSheet(m, *wake, around, bodyBoundaries(m, options));
+      sheet = detail::buildWakeSheet(m, *wake, around, bodyBoundaries(m, options), options.max_wake_stations);
       cut = &*sheet;
     }
   }
@@ -587,6 +606,7 @@ PotentialResult solvePotential(const RawMesh& m, const PotentialOptions& options
     // CL = 2 int Gamma ds / (U c_ref b_ref); circulation: the spanwise mean of Gamma.
     const double integral = cut->integrateSpan(gamma.data());
     result.span_circulation = gamma;
+    result.span_position = cut->station_span;
     result.circulation = integral / std::max(cut->spanExtent(), 1e-300);
     result.lift_coefficient = 2 * integral / (speed * options.reference_chord * options.reference_span);
   }

@@ -38,6 +38,16 @@ struct PotentialOptions {
   /// Freestream Mach number for the Prandtl-Glauert correction, in [0, 1): perturbation velocities,
   /// circulation and CL divided by sqrt(1 - M^2) (small-perturbation theory); 0: off (bit-identical).
   double mach = 0;
+  /// 3D wake sheet: the trailing-edge nodes are grouped into at most this many spanwise stations
+  /// (one unknown circulation, one right-hand side and one Kutta condition each), placed at
+  /// trailing-edge nodes nearest to targets cosine-clustered toward the tip (the end with the
+  /// sheet's free edge; both ends when that is not clear), the root and tip-most separable nodes
+  /// always among them. The jump is piecewise linear in span between them (and falls to zero at
+  /// the free edge, as with every station). The Kutta condition of a station is taken on the wall
+  /// cells of the trailing-edge nodes nearest to it. <= 0: every trailing-edge node is a station.
+  /// 24 moves the coarse GLC-305 wing's CL by 9% from all 149 stations (tests/flowgen/potential_test.cpp)
+  /// and makes the production wing one CG solve per station, not per trailing-edge node.
+  int max_wake_stations = 24;
   LinearSolver linear_solver = LinearSolver::Auto;
   long long cg_threshold = 50000;  // Auto: unknowns above which a 3D system goes to CG
   double cg_tolerance = 1e-10;     // CG: relative residual to reach
@@ -52,6 +62,9 @@ struct PotentialResult {
   /// sides of the sheet, in span order); circulation is then their spanwise mean and
   /// lift_coefficient = 2 int Gamma ds / (U reference_chord reference_span).
   std::vector<double> span_circulation;
+  /// 3D with a wake: the span coordinate (m, along the trailing edge's largest extent) of each
+  /// station of span_circulation.
+  std::vector<double> span_position;
   long long unknowns = 0;
   long long nonzeros_factor = 0;  // Cholesky: nnz(L); CG: nnz of the incomplete factor
   int cg_iterations = 0;          // CG: the most iterations of any right-hand side (0: Cholesky)

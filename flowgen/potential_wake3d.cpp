@@ -142,7 +142,7 @@ double CutJumps::integrateSpan(const double* gamma) const {
 }
 
 CutJumps buildWakeSheet(const mesh::RawMesh& m, const mesh::BoundarySet& wake, const NodeCells& around,
-                        const std::vector<const mesh::BoundarySet*>& body) {
+                        const std::vector<const mesh::BoundarySet*>& body, int max_stations) {
   const auto sheet = sheetFaces(m, wake);
   std::unordered_set<FaceKey, FaceKeyHash> body_faces;
   std::vector<char> on_body(m.nodeCountTotal(), 0);
@@ -189,27 +189,59 @@ CutJumps buildWakeSheet(const mesh::RawMesh& m, const mesh::BoundarySet& wake, c
   }
   auto spanOf = [&](std::int64_t p) { return m.points[3 * p + axis]; };
   std::sort(te.begin(), te.end(), [&](std::int64_t a, std::int64_t b) { return spanOf(a) < spanOf(b); });
-  std::vector<int> anchor_station(te.size(), -1);  // -1: a zero anchor (not separable)
+  std::vector<std::size_t> sep;  // the separable trailing-edge nodes (indices into te)
   for (std::size_t k = 0; k < te.size(); ++k)
-    if (separable[te[k]]) anchor_station[k] = cut.stations++;
-  if (cut.stations == 0) fail(m, wake.name, "no trailing-edge node has cells on both sides of the sheet");
+    if (separable[te[k]]) sep.push_back(k);
+  if (sep.empty()) fail(m, wake.name, "no trailing-edge node has cells on both sides of the sheet");
 
-  for (std::int64_t p : te) cut.anchor_span.push_back(spanOf(p));
+  // Anchors: every zero (non-separable) trailing-edge node, and the separable ones picked as
+  // stations: all of them, or at most max_stations nearest to targets cosine-clustered toward the
+  // tip (the end beyond which zero anchors lie), the two extreme separable nodes included.
+  std::vector<char> is_anchor(te.size(), 0);
+  for (std::size_t k = 0; k < te.size(); ++k) is_anchor[k] = !separable[te[k]];
+  if (max_stations <= 0 || sep.size() <= static_cast<std::size_t>(max_stations)) {
+    for (std::size_t k : sep) is_anchor[k] = 1;
+  } else {
+    const double lo = spanOf(te[sep.front()]), hi = spanOf(te[sep.back()]);
+    const bool tip_hi = sep.back() + 1 < te.size(), tip_lo = sep.front() > 0;
+    const int n = std::max(max_stations, 2);
+    for (int i = 0; i < n; ++i) {
+      const double u = static_cast<double>(i) / (n - 1), half_pi = 1.5707963267948966;
+      const double f = tip_hi && !tip_lo   ? std::sin(half_pi * u)
+                       : tip_lo && !tip_hi ? 1 - std::cos(half_pi * u)
+                                           : 0.5 * (1 - std::cos(2 * half_pi * u));
+      const double target = lo + f * (hi - lo);
+      auto it = std::lower_bound(sep.begin(), sep.end(), target,
+                                 [&](std::size_t k, double t) { return spanOf(te[k]) < t; });
+      if (it == sep.end()) --it;
+      if (it != sep.begin() && std::fabs(spanOf(te[*(it - 1)]) - target) < std::fabs(spanOf(te[*it]) - target)) --it;
+      is_anchor[*it] = 1;
+    }
+  }
+  std::vector<std::int64_t> anchors;
+  std::vector<int> anchor_station;  // -1: a zero anchor (not separable)
+  for (std::size_t k = 0; k < te.size(); ++k) {
+    if (!is_anchor[k]) continue;
+    anchors.push_back(te[k]);
+    anchor_station.push_back(separable[te[k]] ? cut.stations++ : -1);
+    if (separable[te[k]]) cut.station_span.push_back(spanOf(te[k]));
+  }
+  for (std::int64_t p : anchors) cut.anchor_span.push_back(spanOf(p));
   cut.anchor_station = anchor_station;
 
   // Jump weights: linear in the span coordinate between neighbouring anchors, clamped at the ends.
   for (std::int64_t p : sheet_nodes) {
     if (!separable[p]) continue;
     const double s = spanOf(p);
-    std::size_t hi = 0;
-    while (hi < te.size() && spanOf(te[hi]) < s) ++hi;
+    const std::size_t hi = static_cast<std::size_t>(
+        std::lower_bound(cut.anchor_span.begin(), cut.anchor_span.end(), s) - cut.anchor_span.begin());
     std::array<int, 2> st{-1, -1};
     std::array<double, 2> w{0, 0};
-    if (hi == 0 || hi == te.size()) {
-      const std::size_t k = hi == 0 ? 0 : te.size() - 1;
+    if (hi == 0 || hi == anchors.size()) {
+      const std::size_t k = hi == 0 ? 0 : anchors.size() - 1;
       st[0] = anchor_station[k], w[0] = 1;
     } else {
-      const double s0 = spanOf(te[hi - 1]), s1 = spanOf(te[hi]);
+      const double s0 = cut.anchor_span[hi - 1], s1 = cut.anchor_span[hi];
       const double t = s1 > s0 ? (s - s0) / (s1 - s0) : 1.0;
       st = {anchor_station[hi - 1], anchor_station[hi]};
       w = {1 - t, t};
@@ -219,24 +251,35 @@ CutJumps buildWakeSheet(const mesh::RawMesh& m, const mesh::BoundarySet& wake, c
     cut.weight.push_back(w);
   }
 
-  // Kutta sampling: the cells at each station's TE node with a body face there, by side.
+  // Kutta sampling: each separable trailing-edge node's cells with a body face there, by side,
+  // go to the station nearest in span (its own when it is one).
   cut.upper_wall.resize(cut.stations);
   cut.lower_wall.resize(cut.stations);
-  for (std::size_t k = 0; k < te.size(); ++k) {
-    const int s = anchor_station[k];
-    if (s < 0) continue;
+  for (std::size_t k : sep) {
     const std::int64_t p = te[k];
+    const double s = spanOf(p);
+    int best = 0;
+    for (int j = 1; j < cut.stations; ++j)
+      if (std::fabs(cut.station_span[j] - s) < std::fabs(cut.station_span[best] - s)) best = j;
+    if (is_anchor[k]) best = anchor_station[static_cast<std::size_t>(
+        std::find(anchors.begin(), anchors.end(), p) - anchors.begin())];
+    std::size_t nu = 0, nl = 0;
     for (std::int64_t i = around.offsets[p]; i < around.offsets[p + 1]; ++i) {
       const std::int64_t c = around.cells[i];
       FaceKey keys[4];
       const int n = facesAt(m, c, p, keys);
       bool at_body = false;
       for (int f = 0; f < n; ++f) at_body = at_body || body_faces.count(keys[f]) > 0;
-      if (at_body) (cell_side[c] == 1 ? cut.upper_wall : cut.lower_wall)[s].push_back(c);
+      if (at_body) (cell_side[c] == 1 ? (++nu, cut.upper_wall) : (++nl, cut.lower_wall))[best].push_back(c);
     }
-    if (cut.upper_wall[s].empty() || cut.lower_wall[s].empty())
+    if (is_anchor[k] && (nu == 0 || nl == 0))
       fail(m, wake.name, "trailing-edge node " + std::to_string(p) + " needs body cells on both sides of the sheet");
   }
+  for (auto* side : {&cut.upper_wall, &cut.lower_wall})
+    for (std::vector<std::int64_t>& cells : *side) {
+      std::sort(cells.begin(), cells.end());
+      cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    }
   return cut;
 }
 

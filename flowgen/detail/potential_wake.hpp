@@ -43,6 +43,8 @@ struct CutJumps {
   /// 3D: the trailing-edge nodes along the span (coordinate, station or -1 for a zero anchor).
   std::vector<double> anchor_span;
   std::vector<int> anchor_station;
+  /// 3D: the span coordinate of each station.
+  std::vector<double> station_span;
 
   /// int Gamma ds along the span (piecewise linear between the anchors, 0 at zero anchors).
   double integrateSpan(const double* gamma) const;
@@ -79,9 +81,12 @@ WakeCut buildWakeCut(const mesh::RawMesh& mesh, const mesh::BoundarySet& wake, c
  * sheet downstream of them. A sheet node whose cells cannot be split in two (the sheet's free
  * edge, behind a wing tip) takes no jump, and a trailing-edge node there is a zero station.
  * Trailing-edge nodes: sheet nodes on a `body` boundary face (walls that are not symmetry planes).
+ * max_stations > 0: at most that many stations, at trailing-edge nodes picked along the span
+ * (PotentialOptions::max_wake_stations); the others are interpolated and only add their wall
+ * cells to the Kutta sampling of the nearest station.
  * @warning throws icetraj::InputError naming mesh.source for a sheet it cannot use.
  */
 CutJumps buildWakeSheet(const mesh::RawMesh& mesh, const mesh::BoundarySet& wake, const NodeCells& around,
-                        const std::vector<const mesh::BoundarySet*>& body);
+                        const std::vector<const mesh::BoundarySet*>& body, int max_stations = 0);
 
 }  // namespace icetraj::flowgen::detail
