@@ -176,6 +176,8 @@ ZoneData CgnsReader::zone(int B, int Z, int cell_dim, int phys_dim, const std::s
   zd.nvertex = size[0];
   zd.ncell = size[1];
   if (zd.nvertex <= 0) failAt(zd.where, "the zone has no vertices");
+  if (const std::string m = detail::meshMemoryProblem(std::int64_t(zd.nvertex), std::int64_t(zd.ncell)); !m.empty())
+    failAt(zd.where, m);
   // Coordinates.
   zd.points.assign(std::size_t(3 * zd.nvertex), 0.0);
   std::vector<double> c(static_cast<std::size_t>(zd.nvertex));

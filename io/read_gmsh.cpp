@@ -288,6 +288,7 @@ void GmshReader::nodes41() {
   const std::int64_t n = sizeT("the number of nodes");
   const std::int64_t min_tag = sizeT("the smallest node tag");
   const std::int64_t max_tag = sizeT("the largest node tag");
+  detail::checkMeshMemory(t_, t_.pos, n, 0, binary_);
   detail::checkCountFits(t_, t_.pos, n, binary_ ? 32 : 7, "nodes", binary_);
   node_of_.reserve(min_tag, max_tag, n);
   points_.reserve(std::size_t(3 * n));
@@ -326,6 +327,7 @@ void GmshReader::elements41() {
   const std::int64_t n = sizeT("the number of elements");
   sizeT("the smallest element tag");
   sizeT("the largest element tag");
+  detail::checkMeshMemory(t_, t_.pos, std::int64_t(points_.size() / 3), n, binary_);
   detail::checkCountFits(t_, t_.pos, n, binary_ ? 16 : 4, "elements", binary_);
   elements_.reserve(std::size_t(n));
   conn_.reserve(std::size_t(4 * n));
@@ -371,6 +373,7 @@ void GmshReader::elements41() {
 
 void GmshReader::nodes22() {
   const std::int64_t n = t_.integer([] { return std::string("the number of nodes"); }, 0);
+  detail::checkMeshMemory(t_, t_.pos, n, 0);
   detail::checkCountFits(t_, t_.pos, n, 8, "nodes");
   node_of_.reserve(1, n, n);
   points_.reserve(std::size_t(3 * n));
@@ -390,6 +393,7 @@ void GmshReader::nodes22() {
 void GmshReader::elements22() {
   if (!have_nodes_) t_.failAt(t_.pos, "$Elements before $Nodes (expected the nodes first)");
   const std::int64_t n = t_.integer([] { return std::string("the number of elements"); }, 0);
+  detail::checkMeshMemory(t_, t_.pos, std::int64_t(points_.size() / 3), n);
   detail::checkCountFits(t_, t_.pos, n, 8, "elements");
   TagMap seen;
   seen.reserve(1, n, n);

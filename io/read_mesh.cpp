@@ -1,10 +1,15 @@
 // readMeshFile(): the choice of reader by extension, and the pieces the readers share
 // (io/readers/reader_util.hpp).
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "io/mesh_readers.hpp"
@@ -50,6 +55,47 @@ mesh::RawMesh readMeshFile(const std::string& path, const ReadOptions& options) 
 }
 
 namespace detail {
+
+double meshMemoryLimit() {
+  if (const char* env = std::getenv("ICETRAJ_MEMORY_LIMIT"); env && *env) {
+    char* end = nullptr;
+    double v = std::strtod(env, &end);
+    switch (end && *end ? std::toupper(static_cast<unsigned char>(*end)) : 0) {
+      case 'T': v *= 1024.0;  [[fallthrough]];
+      case 'G': v *= 1024.0;  [[fallthrough]];
+      case 'M': v *= 1024.0;  [[fallthrough]];
+      case 'K': v *= 1024.0;  break;
+      default: break;
+    }
+    if (v > 0) return v;
+  }
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGESIZE);
+  double limit = pages > 0 && page > 0 ? double(pages) * double(page) : std::numeric_limits<double>::infinity();
+  // A container or batch job may have less than the machine (cgroup v2).
+  std::ifstream cg("/sys/fs/cgroup/memory.max");
+  double cg_limit = 0;
+  if (cg >> cg_limit && cg_limit > 0) limit = std::min(limit, cg_limit);
+  return limit;
+}
+
+std::string meshMemoryProblem(std::int64_t nodes, std::int64_t cells) {
+  constexpr double kBytesPerNode = 160, kBytesPerCell = 400;
+  const double need = kBytesPerNode * double(std::max<std::int64_t>(nodes, 0)) +
+                      kBytesPerCell * double(std::max<std::int64_t>(cells, 0));
+  const double have = meshMemoryLimit();
+  if (need <= have) return {};
+  auto gib = [](double b) {
+    static const char* const kUnits[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB"};
+    int u = 0;
+    while (b >= 1024 && u < 5) b /= 1024, ++u;
+    char buf[64];
+    std::snprintf(buf, sizeof buf, u ? "%.1f %s" : "%.0f %s", b, kUnits[u]);
+    return std::string(buf);
+  };
+  return "the mesh is too large for this machine: " + std::to_string(nodes) + " nodes and " + std::to_string(cells) +
+         " cells need about " + gib(need) + " of memory, and " + gib(have) +
+         " are available (physical memory, cgroup limit or ICETRAJ_MEMORY_LIMIT): refine less, or run on a larger machine";
+}
 
 std::string readWholeFile(const std::string& path, const char* what) {
   std::error_code ec;

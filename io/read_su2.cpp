@@ -126,6 +126,7 @@ mesh::RawMesh Su2Reader::read() {
       // Single zone: nothing to do.
     } else if (key == "NELEM") {
       const std::int64_t n = countOf(value, at, key);
+      detail::checkMeshMemory(t_, at, std::int64_t(raw.points.size() / 3), n);
       for (std::int64_t i = 0; i < n; ++i) {
         if (!nextLine(line, at))
           t_.failAt(at, "expected element " + std::to_string(i) + " of NELEM= " + std::to_string(n) + ", got end of file");
@@ -137,6 +138,7 @@ mesh::RawMesh Su2Reader::read() {
     } else if (key == "NPOIN") {
       npoin_ = countOf(value, at, key);
       if (ndime == 0) t_.failAt(at, "NPOIN= before NDIME= (expected the dimension first)");
+      detail::checkMeshMemory(t_, at, npoin_, std::int64_t(cells.size()));
       detail::checkCountFits(t_, t_.pos, npoin_, 2.0 * ndime, "points");
       raw.points.reserve(std::size_t(3 * npoin_));
       for (std::int64_t i = 0; i < npoin_; ++i) {

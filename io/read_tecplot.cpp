@@ -524,6 +524,7 @@ void TecplotReader::zone() {
   repeat_left_ = 0;
   // Corrupt counts are errors, not huge allocations ("n*value" repeats can shorten the data, not
   // the connectivity).
+  detail::checkMeshMemory(t_, z.at, z.nodes, z.connectivity_from ? 0 : z.elements);
   detail::checkCountFits(t_, t_.pos, z.nodes, 1, "nodes of zone '" + z.title + "'");
   if (!z.connectivity_from)
     detail::checkCountFits(t_, t_.pos, z.elements, 2.0 * zoneNodes(z.kind), "elements of zone '" + z.title + "'");

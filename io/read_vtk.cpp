@@ -84,7 +84,8 @@ class VtkReader {
     std::size_t save = t_.pos;
     t_.pos = a.start;
     std::size_t at = a.start;
-    for (std::size_t k = 0; k <= i; ++k) t_.token(&at);
+    // Stops at the end of the file: i may be past the array (an empty CELLS gives i = -1).
+    for (std::size_t k = 0; k <= i && t_.pos < t_.size(); ++k) t_.token(&at);
     t_.pos = save;
     return at;
   }
@@ -112,8 +113,8 @@ class VtkReader {
 
   /// `count` numbers of `type` (finite), after the header line has been read up to its end.
   std::vector<double> reals(std::size_t count, std::string_view type, const std::string& what, ArrayAt* at = nullptr) {
+    startData(type, count, what);  // checks that count fits in the file before allocating for it
     std::vector<double> v(count);
-    startData(type, count, what);
     ArrayAt a{t_.pos, typeSize(type)};
     if (binary_) {
       const char* p = t_.data().data() + t_.pos;
@@ -133,8 +134,8 @@ class VtkReader {
   }
 
   std::vector<std::int64_t> ints(std::size_t count, std::string_view type, const std::string& what, ArrayAt* at) {
+    startData(type, count, what);  // checks that count fits in the file before allocating for it
     std::vector<std::int64_t> v(count);
-    startData(type, count, what);
     ArrayAt a{t_.pos, typeSize(type)};
     if (binary_) {
       const char* p = t_.data().data() + t_.pos;
@@ -251,6 +252,7 @@ mesh::RawMesh VtkReader::read() {
 
 void VtkReader::readPoints() {
   const std::size_t n = count("the number of points");
+  detail::checkMeshMemory(t_, t_.pos, std::int64_t(n), 0, binary_);
   std::size_t at = 0;
   std::string_view type = t_.need([] { return std::string("the POINTS data type (float or double)"); }, &at);
   if (!binary_ && typeSize(type) == 0) t_.failAt(at, "expected a numeric POINTS data type, got " + detail::quoteToken(type));
@@ -259,6 +261,7 @@ void VtkReader::readPoints() {
 
 void VtkReader::readCells() {
   const std::size_t a = count("the number of cells");
+  detail::checkMeshMemory(t_, t_.pos, std::int64_t(points_.size() / 3), std::int64_t(a), binary_);
   const std::size_t b = count("the CELLS size");
   have_cells_ = true;
   std::size_t at = 0;
@@ -296,7 +299,7 @@ void VtkReader::readCells() {
   std::size_t k = 0;
   for (std::size_t c = 0; c < a; ++c) {
     if (k >= b)
-      failValue(all_at, b - 1,
+      failValue(all_at, b == 0 ? 0 : b - 1,
                 "CELLS size " + std::to_string(b) + " ends before cell " + std::to_string(c) + " of " + std::to_string(a));
     const std::int64_t np = all[k];
     if (np < 0 || k + 1 + std::size_t(np) > b)

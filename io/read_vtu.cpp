@@ -334,6 +334,7 @@ void VtuReader::scan() {
       };
       piece->points = count("NumberOfPoints");
       piece->cells = count("NumberOfCells");
+      detail::checkMeshMemory(t_, tag.begin, piece->points, piece->cells);
     } else if (tag.name == "DataArray" && parent == "FieldData" && tag.get("Name") &&
                *tag.get("Name") == "BoundaryNames" && tag.get("type") && *tag.get("type") == "String") {
       names_.tag_at = tag.begin;

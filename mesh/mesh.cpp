@@ -19,6 +19,8 @@ constexpr double kPi = 3.14159265358979323846;
 // Aspect ratios up to ~1e6 in one direction (boundary-layer cells) stay well above it.
 constexpr double kZeroVolumeRel = 1e-13;
 constexpr std::int32_t kUnusedSlot = std::numeric_limits<std::int32_t>::min();
+// Node speeds above this multiple of the median node speed are warned about.
+constexpr double kFastNodeFactor = 5.0;
 
 using Mat = double[3][3];
 
@@ -478,6 +480,35 @@ UnstructuredMesh buildMesh(const RawMesh& raw, const MeshOptions& opt) {
     m.u_[n] = R[0][0] * q[0] + R[0][1] * q[1] + R[0][2] * q[2];
     m.v_[n] = R[1][0] * q[0] + R[1][1] * q[1] + R[1][2] * q[2];
     m.w_[n] = R[2][0] * q[0] + R[2][1] * q[1] + R[2][2] * q[2];
+  }
+  // A node speed far beyond the typical one (a unit mix-up, a diverged solution, a stray cell value)
+  // is probably wrong but may be real (a jet): a warning, not an error, naming the fastest node.
+  if (!opt.velocity.empty()) {
+    std::vector<double> speed;
+    speed.reserve(nn);
+    std::size_t fastest = 0;
+    double vmax = -1;
+    for (std::size_t n = 0; n < nn; ++n) {
+      if (cells_of_node_count[n] == 0) continue;
+      const double sp = std::sqrt(m.u_[n] * m.u_[n] + m.v_[n] * m.v_[n] + m.w_[n] * m.w_[n]);
+      speed.push_back(sp);
+      if (sp > vmax) vmax = sp, fastest = n;
+    }
+    if (!speed.empty()) {
+      auto mid = speed.begin() + std::ptrdiff_t(speed.size() / 2);
+      std::nth_element(speed.begin(), mid, speed.end());
+      const double median = *mid;
+      if (median > 0 && vmax > kFastNodeFactor * median) {
+        const auto over = std::count_if(speed.begin(), speed.end(), [&](double v) { return v > kFastNodeFactor * median; });
+        std::ostringstream os;
+        os.precision(6);
+        os << src << ": " << over << " node" << (over > 1 ? "s" : "") << " faster than " << kFastNodeFactor
+           << " x the median node speed " << median << " m/s, up to " << vmax << " m/s at node " << fastest
+           << " (" << m.x_[fastest] << ", " << m.y_[fastest] << ", " << m.z_[fastest]
+           << ") m: check the velocity field and velocity_unit";
+        m.warnings_.push_back(os.str());
+      }
+    }
   }
   if (!opt.density.empty()) {
     if (!(opt.density_scale > 0)) fail("density scale must be > 0");

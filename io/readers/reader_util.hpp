@@ -136,6 +136,25 @@ inline void checkCountFits(const Text& t, std::size_t at, std::int64_t count, do
   }
 }
 
+/// The memory a mesh may take, in bytes: $ICETRAJ_MEMORY_LIMIT when set (bytes, or with a K, M, G
+/// or T suffix: "512M"), else the machine's physical memory (sysconf), or the cgroup's memory.max
+/// where that is lower.
+double meshMemoryLimit();
+
+/// Empty when a mesh of `nodes` nodes and `cells` cells (counts from the file's header, 0 where not
+/// known yet) fits in meshMemoryLimit(), counting what reading, checking and locating in it take
+/// (about 160 bytes per node and 400 per cell); else the message that refuses it. Checked before
+/// anything is allocated for the counts, so that a mesh too large for the machine is an error,
+/// not an out-of-memory kill.
+std::string meshMemoryProblem(std::int64_t nodes, std::int64_t cells);
+
+inline void checkMeshMemory(const Text& t, std::size_t at, std::int64_t nodes, std::int64_t cells, bool binary = false) {
+  const std::string msg = meshMemoryProblem(nodes, cells);
+  if (msg.empty()) return;
+  if (binary) t.failByteAt(at, msg);
+  t.failAt(at, msg);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Byte order.
 
