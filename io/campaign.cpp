@@ -60,6 +60,15 @@ namespace {
 
 std::string where(const Case& c) { return c.loc.str(); }
 
+/// An input error in a file that the case names, rethrown with the key, the file (where the
+/// message does not name it already) and the case file: "fragment.file: x.obj: polyhedron: ...
+/// (cases/x.yaml)".
+[[noreturn]] void rethrowFor(const char* key, const std::string& file, const Case& c, const InputError& e) {
+  std::string msg = e.what();
+  if (!file.empty() && msg.find(file) == std::string::npos) msg = file + ": " + msg;
+  throw InputError(std::string(key) + ": " + msg + " (" + where(c) + ")");
+}
+
 kernel::MassProperties shapeProperties(const FragmentSpec& f) {
   switch (f.shape) {
     case Shape::SquarePlate: return kernel::squarePlate(f.length, f.thickness, f.density);
@@ -73,6 +82,64 @@ kernel::MassProperties shapeProperties(const FragmentSpec& f) {
   throw Error("shapeProperties: mesh shapes are handled by the caller");
 }
 
+/// A release point outside the flowfield's domain (outside: stop) or inside a wall would end every
+/// sample at t = 0: refused before any work starts, unless the release position is varied (then
+/// each sample that starts outside ends as the flowfield says, and the campaign counts it).
+void checkReleasePoint(const Case& c, const kernel::FlowField& flow) {
+  if (flow.isUniform()) return;
+  if (c.monte_carlo)
+    for (const VarySpec& v : c.monte_carlo->vary)
+      if (v.key.rfind("release.position", 0) == 0) return;
+  const Vec3& p = c.release.position;
+  const kernel::PointSample s = kernel::samplePoint(flow, p);
+  if (s.flag == kernel::kFlowOk) return;
+  std::ostringstream os;
+  os.precision(6);
+  os << "release.position: [" << p[0] << ", " << p[1] << ", " << p[2] << "] m is ";
+  const bool mesh = c.flowfield.type == FlowfieldType::Mesh;
+  if (mesh && (s.flag == kernel::kFlowOutside || s.flag == kernel::kFlowWall)) {
+    // A mesh flags a point beyond a wall boundary as in the wall, beyond an open one as outside.
+    if (s.flag == kernel::kFlowOutside && c.flowfield.mesh.outside == "freestream") return;
+    os << "outside the flowfield mesh " << c.flowfield.mesh.file << " (beyond " << (s.flag == kernel::kFlowWall ? "a wall" : "its")
+       << " boundary: every fragment would end at t = 0)";
+  } else if (s.flag == kernel::kFlowOutside) {
+    os << "outside the flowfield";
+  } else if (s.flag == kernel::kFlowWall) {
+    os << "inside a wall of the flowfield (the body of the analytic field)";
+  } else {
+    os << "where the flowfield cannot be evaluated";
+  }
+  os << " (" << where(c) << ")";
+  throw InputError(os.str());
+}
+
+/// A mesh node far faster than the freestream (flowfield.freestream, where the case gives one) is a
+/// warning on stderr, not an error; buildMesh() warns likewise against the median node speed.
+void warnFastMeshNodes(const Case& c, const kernel::FlowField& flow) {
+  if (c.flowfield.type != FlowfieldType::Mesh) return;
+  const Vec3& f = c.flowfield.mesh.freestream;
+  const double vinf = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
+  const auto* mf = dynamic_cast<const mesh::MeshFlowField*>(&flow);
+  if (!mf || !(vinf > 0)) return;
+  const mesh::UnstructuredMesh& m = mf->mesh();
+  constexpr double kFactor = 5.0;
+  std::int64_t over = 0, fastest = -1;
+  double vmax = 0;
+  for (std::int32_t n = 0; n < m.nodeCount(); ++n) {
+    const Vec3 v = m.nodeVelocity(n);
+    const double sp = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (sp > kFactor * vinf) ++over;
+    if (sp > vmax) vmax = sp, fastest = n;
+  }
+  if (over == 0) return;
+  const Vec3 p = m.node(std::int32_t(fastest));
+  std::fprintf(stderr,
+               "icetraj: warning: %s: %lld mesh node(s) faster than %g x |flowfield.freestream| = %g m/s, up to %g m/s "
+               "at (%g, %g, %g) m: check the velocity field and flowfield.velocity_unit (%s)\n",
+               c.flowfield.mesh.file.c_str(), (long long)over, kFactor, kFactor * vinf, vmax, p[0], p[1], p[2],
+               where(c).c_str());
+}
+
 }  // namespace
 
 CampaignSetup::CampaignSetup(const Case& c) : case_(c), tables_(std::make_unique<Tables>()) {
@@ -83,13 +150,27 @@ CampaignSetup::CampaignSetup(const Case& c) : case_(c), tables_(std::make_unique
     throw InputError("model: 3dof moves in the x-y plane; gravity, flowfield.velocity, release.position and "
                      "release.velocity must have z = 0 (" + where(c) + ")");
   rho_ = c.density ? *c.density : kernel::isaAtmosphere(c.pressure_altitude, c.temperature).density;
-  flow_ = makeFlow(c);
-  if (c.aero.model == AeroModel::Table) tables_->table = readAeroTable(c.aero.table);
-  if (c.aero.model == AeroModel::Table6) tables_->table6 = readAeroTable6(c.aero.table, c.aero.table6_fold);
+  try {
+    flow_ = makeFlow(c);
+  } catch (const InputError& e) {
+    rethrowFor("flowfield", c.flowfield.type == FlowfieldType::Mesh ? c.flowfield.mesh.file : std::string(), c, e);
+  }
+  try {
+    if (c.aero.model == AeroModel::Table) tables_->table = readAeroTable(c.aero.table);
+    if (c.aero.model == AeroModel::Table6) tables_->table6 = readAeroTable6(c.aero.table, c.aero.table6_fold);
+  } catch (const InputError& e) {
+    rethrowFor("aero.table", c.aero.table, c, e);
+  }
   if (c.fragment.shape == Shape::Mesh) {
     mesh_shape_ = std::make_shared<MeshShape>();
-    mesh_shape_->unit = kernel::polyhedron(readSurface(c.fragment.file), 1.0);
+    try {
+      mesh_shape_->unit = kernel::polyhedron(readSurface(c.fragment.file), 1.0);
+    } catch (const InputError& e) {
+      rethrowFor("fragment.file", c.fragment.file, c, e);
+    }
   }
+  checkReleasePoint(c, *flow_);
+  warnFastMeshNodes(c, *flow_);
   kernel::IntegratorConfig cfg;
   cfg.model = c.model;
   cfg.aero = c.aero.model;
@@ -592,8 +673,14 @@ SampleResult harvest(const CampaignSetup& setup, const kernel::ParticleBatch& b,
   if (r.status == Status::Crossed && frame)
     for (std::size_t k = 0; k < c.targets.size(); ++k)
       r.hits[k] = targetContains(c.targets[k], *frame, r.position, dims) ? 1 : 0;
+  // The kernel flags both a non-finite state and a flowfield that could not be evaluated (a mesh
+  // cell's Newton inversion that did not converge) with kFlowFailed; only mesh fields can fail to
+  // evaluate, so elsewhere the reason is the state.
   if (r.status == Status::Failed)
-    r.reason = ev.flow_flag == kernel::kFlowFailed ? "non-finite state or flowfield evaluation failed" : "failed";
+    r.reason = ev.flow_flag != kernel::kFlowFailed ? "failed"
+               : c.flowfield.type == FlowfieldType::Mesh
+                   ? "non-finite state or flowfield evaluation failed (mesh cell inversion did not converge)"
+                   : "non-finite state";
   return r;
 }
 
@@ -954,8 +1041,9 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
           if (old.case_hash != ck.case_hash)
             throw InputError(refuse + "the case differs from the one that started it (case hash " + ck.case_hash +
                              ", checkpoint " + old.case_hash + ")" + over);
-          if (!fs::exists(csv)) throw InputError(refuse + csv.string() + " is missing" + over);
-          resuming = true;
+          // No samples.csv after a checkpoint of 0 samples: the run was stopped before it wrote any.
+          if (!fs::exists(csv) && old.samples_done > 0) throw InputError(refuse + csv.string() + " is missing" + over);
+          resuming = fs::exists(csv);
         } else if (fs::exists(csv)) {
           throw InputError("cannot resume " + dir.string() + ": it has samples.csv but no checkpoint.json, so nothing "
                            "says which case and seed wrote it; run without --resume to start over");
@@ -977,11 +1065,15 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
                       " rows, more than the campaign's " + std::to_string(n) + " samples or unreadable");
         std::move(rows.begin(), rows.end(), res.samples.begin());
         res.resumed_from = kept;
+        ck.samples_done = kept;
+        writeFileAtomic(checkpoint_path, checkpointJson(ck));
       } else {
+        // The checkpoint first: a kill between the two leaves a checkpoint and no samples.csv (or
+        // an old one that --resume checks), never a new samples.csv that --resume must refuse.
+        ck.samples_done = 0;
+        writeFileAtomic(checkpoint_path, checkpointJson(ck));
         writer.emplace(c);
       }
-      ck.samples_done = kept;
-      writeFileAtomic(checkpoint_path, checkpointJson(ck));
     } catch (const InputError& e) {
       prep_status = 1;
       prep_message = e.what();
