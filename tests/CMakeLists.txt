@@ -140,6 +140,8 @@ target_link_libraries(docs_embedding_example PRIVATE icetraj::kernel icetraj_war
 add_test(NAME docs_embedding_example COMMAND docs_embedding_example)
 set_tests_properties(docs_embedding_example PROPERTIES LABELS docs PASS_REGULAR_EXPRESSION "^crossed after [0-9]+ steps")
 include(${CMAKE_CURRENT_LIST_DIR}/mpi.cmake)
+add_subdirectory(bad_inputs)  # the bad-input corpus (label bad_inputs)
+add_subdirectory(faults)      # kill and --resume (label faults)
 
 # Flowfields made on first use (flowfield.generate; flowgen): a coarse airfoil and a coarse iced
 # wing are generated afresh (the data folder is emptied first), then flown through.

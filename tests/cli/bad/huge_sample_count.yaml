@@ -1,6 +1,6 @@
 # monte_carlo.samples at the parser's limit (2^50): far more than memory holds.
 # expect: icetraj-batch: error:
-# expect-todo: monte_carlo.samples
+# expect: monte_carlo.samples
 schema: 1
 name: broken case for the CLI tests
 units: us

@@ -1,7 +1,7 @@
 # shape: mesh with a surface that is not closed (one triangle).
 # expect: closed surface
-# expect-todo: fragment.file
-# expect-todo: open_surface.stl
+# expect: fragment.file
+# expect: open_surface.stl
 schema: 1
 name: broken case for the CLI tests
 units: us

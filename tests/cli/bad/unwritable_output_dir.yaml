@@ -1,7 +1,7 @@
 # An output folder that cannot be created (/proc does not take new folders).
 # expect: /proc/forbidden
-# expect-todo: output.dir
-# expect-todo: unwritable_output_dir.yaml
+# expect: output.dir
+# expect: unwritable_output_dir.yaml
 # no-out
 schema: 1
 name: broken case for the CLI tests

@@ -1,0 +1,34 @@
+# A box with a negative breadth.
+# expect: fragment.breadth
+# expect: box_negative_breadth.yaml:
+schema: 1
+name: bad input corpus (tests/bad_inputs)
+units: us
+model: 3dof
+atmosphere:
+  pressure_altitude: 15000 ft
+  temperature: -9 degC
+flowfield:
+  type: uniform
+  velocity: [220 kt, 0, 0]
+gravity: [0, -32.174, 0]
+fragment:
+  shape: box
+  breadth: -2 in
+  length: 5.13 in
+  thickness: 1.44 in
+aero:
+  model: flat_plate_empirical
+  damping: 0.0166 lbf*ft*s
+release:
+  position: [-0.3 ft, 0.4 ft, 0]
+  orientation: 145.63 deg
+integration:
+  dt: 1e-4 s
+  t_max: 1 s
+stop:
+  plane: {axis: x, at: 15 ft}
+output:
+  dir: out/bad_inputs
+  trajectories: 1
+  plots: false

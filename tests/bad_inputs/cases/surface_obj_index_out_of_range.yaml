@@ -1,0 +1,35 @@
+# An OBJ face that names vertex 7 of 4.
+# expect: fragment.file
+# expect: obj_index_out_of_range.obj:9
+# expect: vertex index 7
+# expect: surface_obj_index_out_of_range.yaml
+schema: 1
+name: bad input corpus (tests/bad_inputs)
+units: us
+model: 3dof
+atmosphere:
+  pressure_altitude: 15000 ft
+  temperature: -9 degC
+flowfield:
+  type: uniform
+  velocity: [220 kt, 0, 0]
+gravity: [0, -32.174, 0]
+fragment:
+  shape: mesh
+  file: ../data/obj_index_out_of_range.obj
+  scale: 1 in
+aero:
+  model: flat_plate_empirical
+  damping: 0.0166 lbf*ft*s
+release:
+  position: [-0.3 ft, 0.4 ft, 0]
+  orientation: 145.63 deg
+integration:
+  dt: 1e-4 s
+  t_max: 1 s
+stop:
+  plane: {axis: x, at: 15 ft}
+output:
+  dir: out/bad_inputs
+  trajectories: 1
+  plots: false
