@@ -1,0 +1,12 @@
+// libFuzzer target: io::readSurface on a .obj file, then kernel::polyhedron (the mass properties
+// of shape: mesh), as the campaign does.
+#include "io/surface_file.hpp"
+#include "kernel/mass_properties.hpp"
+#include "tests/fuzz/fuzz_common.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size > (1u << 20)) return 0;
+  const std::string& path = icetraj::fuzz::tempInput(data, size, "obj");
+  ICETRAJ_FUZZ_EXPECTED((void)icetraj::kernel::polyhedron(icetraj::io::readSurface(path), 917.0));
+  return 0;
+}
