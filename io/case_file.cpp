@@ -585,6 +585,13 @@ void parseFlowGenerate(Ctx& ctx, const Val& v, FlowGenerateSpec& g) {
   }
 }
 
+/// 3-DOF motion is in the x-y plane (eqs 3.29-3.35): a vector with a z component is refused at its line.
+void inPlaneFor3Dof(const Ctx& ctx, const Val& p, const Case& c, const Vec3& x) {
+  if (c.model == Model::Dof3 && x[2] != 0.0)
+    fail(ctx, p.path + "[2]", p.line,
+         "3dof moves in the x-y plane; gravity, flowfield.velocity, release.position and release.velocity must have z = 0");
+}
+
 void parseFlowfield(Ctx& ctx, const Val& v, Case& c) {
   const MapView m(ctx, v);
   m.allowOnly({"type", "velocity", "kind", "radius", "center", "file", "density", "length_unit", "velocity_unit",
@@ -597,7 +604,7 @@ void parseFlowfield(Ctx& ctx, const Val& v, Case& c) {
   switch (f.type) {
     case FlowfieldType::Uniform:
       m.applicable({"type", "velocity"}, what);
-      if (const Val* p = m.find("velocity")) f.velocity = readVec3(ctx, *p, kVelocity);
+      if (const Val* p = m.find("velocity")) f.velocity = readVec3(ctx, *p, kVelocity), inPlaneFor3Dof(ctx, *p, c, f.velocity);
       break;
     case FlowfieldType::Analytic: {
       m.applicable({"type", "kind", "radius", "velocity", "center"}, what);
@@ -605,7 +612,13 @@ void parseFlowfield(Ctx& ctx, const Val& v, Case& c) {
           {{"cylinder", AnalyticKind::Cylinder}, {"sphere", AnalyticKind::Sphere}}};
       f.analytic_kind = readChoice(ctx, m.require("kind", "cylinder | sphere"), kKinds, "analytic flowfield kind");
       f.radius = readQuantity(ctx, m.require("radius", "a length"), kLength, Range::Positive);
-      if (const Val* p = m.find("velocity")) f.velocity = readVec3(ctx, *p, kVelocity);
+      if (const Val* p = m.find("velocity")) {
+        f.velocity = readVec3(ctx, *p, kVelocity);
+        // The 2D potential flow about a cylinder whose axis is z has no z component.
+        if (f.analytic_kind == AnalyticKind::Cylinder && f.velocity[2] != 0.0)
+          fail(ctx, p->path + "[2]", p->line,
+               "a cylinder's freestream must lie in the x-y plane (the cylinder's axis is z), got a z component");
+      }
       if (const Val* p = m.find("center")) f.center = readVec3(ctx, *p, kLength);
       break;
     }
@@ -851,8 +864,8 @@ void parseRelease(const Ctx& ctx, const Val& v, Case& c) {
   ReleaseSpec& r = c.release;
   const bool six = c.model == Model::Dof6;
   const std::string model(modelName(c.model));
-  if (const Val* p = m.find("position")) r.position = readVec3(ctx, *p, kLength);
-  if (const Val* p = m.find("velocity")) r.velocity = readVec3(ctx, *p, kVelocity);
+  if (const Val* p = m.find("position")) r.position = readVec3(ctx, *p, kLength), inPlaneFor3Dof(ctx, *p, c, r.position);
+  if (const Val* p = m.find("velocity")) r.velocity = readVec3(ctx, *p, kVelocity), inPlaneFor3Dof(ctx, *p, c, r.velocity);
   if (const Val* p = m.find("orientation")) {
     if (six) {
       if (!p->node.IsMap())
@@ -1317,7 +1330,7 @@ Case parseImpl(const std::string& text, const std::string& filename, bool check_
   parseAtmosphere(ctx, section("atmosphere"), c);
   if (!top.has("flowfield")) fail(ctx, "flowfield.type", top_line, "required key is missing (uniform | mesh | analytic)");
   parseFlowfield(ctx, section("flowfield"), c);
-  if (const Val* p = top.find("gravity")) c.gravity = readVec3(ctx, *p, kAcceleration);
+  if (const Val* p = top.find("gravity")) c.gravity = readVec3(ctx, *p, kAcceleration), inPlaneFor3Dof(ctx, *p, c, c.gravity);
   parseFragment(ctx, section("fragment"), c);
   if (!top.has("aero"))
     fail(ctx, "aero.model", top_line,

@@ -1,7 +1,7 @@
 # An analytic cylinder (axis z) with a freestream component along z.
 # expect: flowfield.velocity
 # expect: x-y plane
-# expect-todo: cylinder_freestream_out_of_plane.yaml:16
+# expect: cylinder_freestream_out_of_plane.yaml:16
 schema: 1
 name: broken case for the CLI tests
 units: us

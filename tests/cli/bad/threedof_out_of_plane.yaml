@@ -1,8 +1,8 @@
 # 3dof moves in the x-y plane: a release velocity with a z component.
 # expect: 3dof moves in the x-y plane
 # expect: threedof_out_of_plane.yaml
-# expect-todo: release.velocity[2]
-# expect-todo: threedof_out_of_plane.yaml:26
+# expect: release.velocity[2]
+# expect: threedof_out_of_plane.yaml:26
 schema: 1
 name: broken case for the CLI tests
 units: us
