@@ -149,10 +149,12 @@ struct FaceEntry {
   std::int32_t local;
 };
 
-bool keyLess(const FaceEntry& a, const FaceEntry& b) {
-  for (int i = 0; i < 4; ++i)
-    if (a.key[i] != b.key[i]) return a.key[i] < b.key[i];
-  return false;
+inline bool keyLess(const FaceEntry& a, const FaceEntry& b) {
+  // Node ids are >= 0, so (key[0], key[1]) and (key[2], key[3]) packed into 64 bits compare in order.
+  const auto hi = [](const FaceEntry& e) { return std::uint64_t(std::uint32_t(e.key[0])) << 32 | std::uint32_t(e.key[1]); };
+  const auto lo = [](const FaceEntry& e) { return std::uint64_t(std::uint32_t(e.key[2])) << 32 | std::uint32_t(e.key[3]); };
+  const std::uint64_t ha = hi(a), hb = hi(b);
+  return ha != hb ? ha < hb : lo(a) < lo(b);
 }
 bool keyEqual(const FaceEntry& a, const FaceEntry& b) {
   return a.key[0] == b.key[0] && a.key[1] == b.key[1] && a.key[2] == b.key[2] && a.key[3] == b.key[3];
@@ -160,7 +162,11 @@ bool keyEqual(const FaceEntry& a, const FaceEntry& b) {
 
 void makeKey(const std::int32_t* nodes, int n, std::int32_t* key) {
   for (int i = 0; i < 4; ++i) key[i] = i < n ? nodes[i] : std::numeric_limits<std::int32_t>::max();
-  std::sort(key, key + 4);
+  // A sorting network for the four ids (std::sort on 4 elements is a call and a loop per face).
+  const auto order = [&](int i, int j) {
+    if (key[j] < key[i]) std::swap(key[i], key[j]);
+  };
+  order(0, 1), order(2, 3), order(0, 2), order(1, 3), order(1, 2);
 }
 
 }  // namespace
@@ -604,7 +610,7 @@ UnstructuredMesh buildMesh(const RawMesh& raw, const MeshOptions& opt) {
       }
     }
   }
-  std::sort(faces.begin(), faces.end(), keyLess);
+  std::sort(faces.begin(), faces.end(), [](const FaceEntry& a, const FaceEntry& b) { return keyLess(a, b); });
   std::vector<FaceEntry> hull;
   for (std::size_t i = 0; i < faces.size();) {
     std::size_t j = i + 1;
@@ -659,7 +665,7 @@ UnstructuredMesh buildMesh(const RawMesh& raw, const MeshOptions& opt) {
         }
         FaceEntry key;
         makeKey(fn, int(e - a), key.key);
-        auto it = std::lower_bound(hull.begin(), hull.end(), key, keyLess);
+        auto it = std::lower_bound(hull.begin(), hull.end(), key, [](const FaceEntry& x, const FaceEntry& y) { return keyLess(x, y); });
         if (it == hull.end() || !keyEqual(*it, key)) {
           if (off_hull++ == 0) off_hull_set = bs.name;
           continue;
