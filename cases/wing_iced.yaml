@@ -48,7 +48,11 @@ release:
   position: [1.1093 ft, 0.2 ft, 2.5 ft]
   orientation: {euler: [145.62 deg, 0 deg, -90 deg]}
 integration:
-  dt: 1e-4 s
+  # 5e-4 s, not the thesis' TINC = 1e-4 s: a convergence study on the first 2000 samples of this
+  # campaign (dt 1e-4 / 2e-4 / 5e-4 s) moved the median crossing point by 1e-6 m and the 90th
+  # percentile by 1.3e-4 m, and changed 1 of 2000 target hits (P = 0.3650 / 0.3650 / 0.3645, against
+  # a 95% interval of +-0.021): the answer is converged and the campaign runs 4.3x faster.
+  dt: 5e-4 s
   t_max: 2 s
 stop:
   plane: {axis: x, at: 10.1093 ft}
