@@ -8,7 +8,8 @@
 #
 # SAMPLES overrides monte_carlo.samples (0: the case's own count), KILLS is the number of kills
 # (default 5), SEED seeds the kill moments (default: random; the script prints it, rerun with it to
-# repeat a failure). Each run is killed after 15-40% of the uninterrupted run's wall time, so
+# repeat a failure). Each run is killed after 15-40% of the time the uninterrupted run spent on the
+# samples still to do, until KILLS runs have been killed (at most 3 x KILLS runs), so
 # that the kills land inside the runs (at startup, mid-chunk, between the samples.csv append and
 # the checkpoint, ...) while the campaign still progresses from one resume to the next.
 # The runs use the same output folder name as the uninterrupted one (summary.json echoes it).
@@ -37,9 +38,16 @@ ref_ms=$(( $(now_ms) - t0 ))
 mv "$WORK/out" "$WORK/ref"
 echo "kill_resume: uninterrupted run: $ref_ms ms"
 
+total=$(( $(wc -l < "$WORK/ref/samples.csv") - 1 ))
 killed=0
-for k in $(seq 1 "$KILLS"); do
-  delay_ms=$(( ref_ms * (15 + RANDOM % 26) / 100 ))
+k=0
+# Until KILLS runs have been killed (at most 3 x KILLS runs): each run is killed after 15-40% of
+# the time the samples still to do took in the uninterrupted run, so that every kill lands inside.
+while [ "$killed" -lt "$KILLS" ] && [ "$k" -lt $(( 3 * KILLS )) ]; do
+  k=$((k + 1))
+  done_rows=$( [ -f "$WORK/out/samples.csv" ] && echo $(( $(wc -l < "$WORK/out/samples.csv") - 1 )) || echo 0)
+  [ "$done_rows" -lt 0 ] && done_rows=0
+  delay_ms=$(( ref_ms * (total - done_rows) / total * (15 + RANDOM % 26) / 100 ))
   resume=()
   [ "$k" -gt 1 ] && resume=(--resume)
   "$EXE" "${args[@]}" --out "$WORK/out" "${resume[@]}" >> "$WORK/run.log" 2>&1 &
@@ -59,7 +67,7 @@ for k in $(seq 1 "$KILLS"); do
   fi
 done
 "$EXE" "${args[@]}" --out "$WORK/out" --resume >> "$WORK/run.log" 2>&1 || fail "the final --resume failed: $(tail -5 "$WORK/run.log")"
-echo "kill_resume: $killed of $KILLS runs killed; final --resume done"
+echo "kill_resume: $killed runs killed in $k runs; final --resume done"
 
 for f in samples.csv footprint.csv; do
   cmp "$WORK/ref/$f" "$WORK/out/$f" || fail "$f differs from the uninterrupted run's"
@@ -71,5 +79,5 @@ strip() { grep -v -E '"(wall_time_s|samples_per_second)":' "$1"; }
 diff <(strip "$WORK/ref/summary.json") <(strip "$WORK/out/summary.json") || fail "summary.json differs (beyond wall time)"
 leftover=$(find "$WORK/out" -name '*.tmp.*' | head -3)
 [ -z "$leftover" ] || fail "temporary files left behind: $leftover"
-[ "$killed" -ge 1 ] || fail "no run was killed (the campaign is too short for the kill moments)"
+[ "$killed" -ge "$KILLS" ] || fail "only $killed of $KILLS runs were killed (the campaign is too short for the kill moments)"
 echo "kill_resume: PASSED (outputs equal the uninterrupted run's)"
