@@ -15,7 +15,11 @@
 # ThreadSanitizer and OpenMP: GCC's libgomp is not built with TSan, so its barriers and task
 # queues are invisible to TSan and every parallel region reports false races; a TSan build
 # therefore needs clang, whose libomp (libomp-14-dev) is annotated for TSan
-# (CC=clang-14 CXX=clang++-14 -DICETRAJ_SANITIZE=thread). Set TSAN_OPTIONS=ignore_noninstrumented_modules=1.
+# (CC=clang-14 CXX=clang++-14 -DICETRAJ_SANITIZE=thread). Run with
+#   TSAN_OPTIONS="ignore_noninstrumented_modules=1 suppressions=$PWD/tests/tsan.supp" OMP_NUM_THREADS=2
+# (tests/tsan.supp: Embree's BVH build calls our bounds callback on TBB threads, which TSan cannot
+# see synchronise). kernel_tests, mesh_tests, io_tests and a 2-thread icetraj-batch campaign pass
+# with no report; .ci/run does not run this build (time), the README says how.
 set(ICETRAJ_SANITIZE "" CACHE STRING "Sanitizers for every target: address,undefined | thread | empty (none)")
 option(ICETRAJ_ENABLE_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang)" OFF)
 

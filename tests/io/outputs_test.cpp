@@ -48,14 +48,17 @@ struct Json {
   double num = 0;
   std::string str;
   std::vector<Json> arr;
-  std::vector<std::pair<std::string, Json>> obj;
+  // An object's keys and values side by side: std::pair<std::string, Json> would need Json
+  // complete here (clang with libstdc++ refuses it; std::vector<Json> is allowed since C++17).
+  std::vector<std::string> keys;
+  std::vector<Json> obj;
   const Json& operator[](const std::string& k) const {
-    for (const auto& [key, v] : obj)
-      if (key == k) return v;
+    for (std::size_t i = 0; i < keys.size(); ++i)
+      if (keys[i] == k) return obj[i];
     throw std::runtime_error("no key " + k);
   }
   bool has(const std::string& k) const {
-    for (const auto& [key, v] : obj)
+    for (const std::string& key : keys)
       if (key == k) return true;
     return false;
   }
@@ -139,7 +142,8 @@ class JsonParser {
         std::string k = string();
         ws();
         if (s_[i_++] != ':') fail("expected :");
-        v.obj.emplace_back(k, value());
+        v.keys.push_back(k);
+        v.obj.push_back(value());
         ws();
         if (s_[i_] == ',') {
           ++i_;
