@@ -474,9 +474,10 @@ TEST(PotentialWing, NonLiftingFlowOnTheCoarseWing) {
 // Helmbold-Diederich gives CL_alpha = 2 pi A / (2 + sqrt(A^2 (1 + tan^2 L_c/2) + 4)) = 4.45 / rad
 // (A = 6.8, half-chord sweep 21.9 deg); with the chord-weighted mean washout (-1.7 deg) and the
 // section's zero-lift angle from our own 2D solve (CL(0) = 0.062: about -0.5 deg) that is CL ~ 0.22.
-// The coarse mesh gives 0.13 (24 stations; 0.12 with all 149): the first-order P1 gradients in
-// the one cell layer at a thin trailing edge under-estimate the circulation, as the rectangular
-// wing above does not show (its trailing edge is blunter). The band is the estimate's -55%/+35%.
+// The coarse mesh gives 0.13 (24 stations; 0.12 with all 149) and -0.17 at 0 deg: a lift slope of
+// 4.27 / rad, 4% under Helmbold, but a zero-lift level about 0.08 lower than the simple estimate
+// (which weights the washout by chord, not by the span loading). The band is the estimate's
+// -55%/+35%.
 TEST(PotentialWing, LiftingFlowOnTheCoarseWing) {
   WingMeshSpec spec;
   spec.section = glc305();
