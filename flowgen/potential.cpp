@@ -347,8 +347,12 @@ std::vector<double> nodalPotential(const DofMap& dofs, const std::vector<double>
 
 /// Auto: CG for large 3D systems with few right-hand sides. A 1M-tetrahedron sphere (150k
 /// unknowns, reference BLAS, 2 shared cores) took 333 s and 1.6 GB with CHOLMOD (nnz(L) 1.1e8)
-/// and 24 s and 0.7 GB with CG; but each further right-hand side costs CG a full solve and
-/// CHOLMOD a cheap substitution, so a 3D wake with many stations stays with CHOLMOD.
+/// and 24 s and 0.7 GB with CG. Each further right-hand side costs CG a full solve (one per thread)
+/// and CHOLMOD a cheap substitution. Yet the production GLC-305 wing with its wake (25 right-hand
+/// sides, 2 cores) took 161 s and 1.1 GB with CG against 169 s and 2.4 GB with CHOLMOD clean, and
+/// 329 s and 1.2 GB against 297 s and 2.5 GB iced (CL equal to 5e-4, the meshes differing by gmsh's
+/// run-to-run noise): about the time in half the memory, and CG scales with the cores where CHOLMOD
+/// with reference BLAS does not. So: CG up to 32 right-hand sides.
 bool useConjugateGradient(const RawMesh& m, const PotentialOptions& o, std::int64_t unknowns, int rhs_count) {
   switch (o.linear_solver) {
     case LinearSolver::Cholesky:
@@ -358,7 +362,7 @@ bool useConjugateGradient(const RawMesh& m, const PotentialOptions& o, std::int6
     case LinearSolver::Auto:
       break;
   }
-  return m.dimension == 3 && unknowns > o.cg_threshold && rhs_count <= 4;
+  return m.dimension == 3 && unknowns > o.cg_threshold && rhs_count <= 32;
 }
 
 /// x: the right-hand sides in, the solutions out; fills residual, nonzeros_factor, cg_iterations.

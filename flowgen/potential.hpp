@@ -14,7 +14,8 @@ namespace icetraj::flowgen {
 /// How the SPD system is solved. Cholesky: CHOLMOD (exact, one factorisation for all right-hand
 /// sides). ConjugateGradient: Eigen's CG preconditioned by incomplete Cholesky (far less memory
 /// on large 3D meshes). Auto: Cholesky, except 3D systems above cg_threshold unknowns with at most
-/// 4 right-hand sides (CG solves each one afresh; a wake with many stations favours Cholesky).
+/// 32 right-hand sides (CG solves each one afresh, one per thread; the production wing's 25 took
+/// about the time CHOLMOD took, in half the memory; potential.cpp useConjugateGradient).
 enum class LinearSolver { Auto, Cholesky, ConjugateGradient };
 
 struct PotentialOptions {
