@@ -3,8 +3,6 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
 #include <algorithm>
-#include <atomic>
-#include <thread>
 
 #include "kernel/error.hpp"
 
@@ -43,30 +41,21 @@ SparseConjugateGradient::~SparseConjugateGradient() = default;
 void SparseConjugateGradient::solve(std::vector<double>& rhs, int count) {
   Impl& m = *impl_;
   const Eigen::Index n = m.A.rows();
-  // The right-hand sides are independent: one CG per thread (the matrix and the incomplete factor
-  // are only read; Eigen's solver object keeps per-solve state, so call its kernel directly).
+  // The right-hand sides are independent: one CG per OpenMP thread (the matrix and the incomplete
+  // factor are only read; Eigen's solver object keeps per-solve state, so call its kernel directly).
   const auto self_adjoint = m.A.selfadjointView<Eigen::Upper>();
   const auto& precond = m.cg.preconditioner();
   const Eigen::Index max_iterations = m.cg.maxIterations();
   const double tolerance = m.cg.tolerance();
-  std::vector<Eigen::Index> iterations(count, 0);
-  std::vector<double> error(count, 0.0);
-  std::atomic<int> next{0};
-  auto work = [&] {
-    for (int k = next++; k < count; k = next++) {
-      Eigen::Map<Eigen::VectorXd> b(rhs.data() + k * n, n);
-      Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
-      iterations[k] = max_iterations;
-      error[k] = tolerance;
-      Eigen::internal::conjugate_gradient(self_adjoint, b, x, precond, iterations[k], error[k]);
-      b = x;
-    }
-  };
-  const int threads = std::max(1, std::min<int>(count, static_cast<int>(std::thread::hardware_concurrency())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+  std::vector<Eigen::Index> iterations(count, max_iterations);
+  std::vector<double> error(count, tolerance);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int k = 0; k < count; ++k) {
+    Eigen::Map<Eigen::VectorXd> b(rhs.data() + k * n, n);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+    Eigen::internal::conjugate_gradient(self_adjoint, b, x, precond, iterations[k], error[k]);
+    b = x;
+  }
   for (int k = 0; k < count; ++k) {
     iterations_ = std::max(iterations_, static_cast<int>(iterations[k]));
     if (!(error[k] <= tolerance))

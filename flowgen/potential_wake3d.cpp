@@ -220,11 +220,12 @@ CutJumps buildWakeSheet(const mesh::RawMesh& m, const mesh::BoundarySet& wake, c
   }
   std::vector<std::int64_t> anchors;
   std::vector<int> anchor_station;  // -1: a zero anchor (not separable)
+  std::vector<int> te_station(te.size(), -1);  // the station of each trailing-edge node that is one
   for (std::size_t k = 0; k < te.size(); ++k) {
     if (!is_anchor[k]) continue;
     anchors.push_back(te[k]);
-    anchor_station.push_back(separable[te[k]] ? cut.stations++ : -1);
-    if (separable[te[k]]) cut.station_span.push_back(spanOf(te[k]));
+    if (separable[te[k]]) te_station[k] = cut.stations++, cut.station_span.push_back(spanOf(te[k]));
+    anchor_station.push_back(te_station[k]);
   }
   for (std::int64_t p : anchors) cut.anchor_span.push_back(spanOf(p));
   cut.anchor_station = anchor_station;
@@ -258,11 +259,12 @@ CutJumps buildWakeSheet(const mesh::RawMesh& m, const mesh::BoundarySet& wake, c
   for (std::size_t k : sep) {
     const std::int64_t p = te[k];
     const double s = spanOf(p);
-    int best = 0;
-    for (int j = 1; j < cut.stations; ++j)
-      if (std::fabs(cut.station_span[j] - s) < std::fabs(cut.station_span[best] - s)) best = j;
-    if (is_anchor[k]) best = anchor_station[static_cast<std::size_t>(
-        std::find(anchors.begin(), anchors.end(), p) - anchors.begin())];
+    int best = te_station[k];
+    if (best < 0) {
+      best = 0;
+      for (int j = 1; j < cut.stations; ++j)
+        if (std::fabs(cut.station_span[j] - s) < std::fabs(cut.station_span[best] - s)) best = j;
+    }
     std::size_t nu = 0, nl = 0;
     for (std::int64_t i = around.offsets[p]; i < around.offsets[p + 1]; ++i) {
       const std::int64_t c = around.cells[i];
