@@ -7,21 +7,19 @@
 // against the brute-force reference (adversarial points, boundary-layer cells of aspect ratio
 // 1000, just outside), and the memory per cell of the mesh and the BVH.
 //
-// The mesh: a unit cube of n^3 hexahedra with interior nodes jittered by up to 0.15 of the spacing
-// (n = 60 by default; ICETRAJ_MESH_BENCH_N, ICETRAJ_MESH_BENCH_JITTER change them), cut by x-slab
-// into hexahedra, pyramids, wedges and tetrahedra: 1,029,600 cells at n = 60.
+// The mesh and points: bench/block_mesh_fixture.hpp (n^3 jittered hexahedra cut into hexahedra,
+// pyramids, wedges and tetrahedra: 1,029,600 cells at n = 60), shared with vtk_locator_bench.
 // One thread. Run: build-mesh/bench/mesh_bench --benchmark_repetitions=3
 #include <benchmark/benchmark.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <memory>
 #include <random>
 #include <vector>
 
+#include "bench/block_mesh_fixture.hpp"
 #include "kernel/integrator.hpp"
-#include "mesh/block_mesh.hpp"
 #include "mesh/cell_locator.hpp"
 #include "mesh/mesh_flow.hpp"
 
@@ -30,68 +28,16 @@ namespace im = icetraj::mesh;
 
 namespace {
 
-const double kA[3] = {3.0, 0.5, -0.2};
-const double kG[3][3] = {{0.5, -0.2, 0.1}, {0.3, 0.1, -0.4}, {-0.1, 0.2, 0.05}};
-
-struct Fixture {
-  int n = 60;
-  std::shared_ptr<const im::UnstructuredMesh> mesh;
-  std::unique_ptr<im::MeshFlowField> flow;
-  double build_mesh_s = 0, build_bvh_s = 0;
-  std::vector<im::Vec3> points;  // random points in the cube
-};
+using icetraj::bench::interpolate;
+using icetraj::bench::perQuery;
+using Fixture = icetraj::bench::BlockMeshFixture;
 
 Fixture& fixture() {
-  static Fixture f = [] {
-    Fixture x;
-    if (const char* e = std::getenv("ICETRAJ_MESH_BENCH_N")) x.n = std::max(2, std::atoi(e));
-    im::BlockSpec s;
-    s.nx = s.ny = s.nz = x.n;
-    s.jitter = 0.15;
-    if (const char* e = std::getenv("ICETRAJ_MESH_BENCH_JITTER")) s.jitter = std::atof(e);
-    s.seed = 2005;
-    const auto t0 = std::chrono::steady_clock::now();
-    im::RawMesh raw = im::blockMesh(s);
-    im::addLinearField(raw, "U", 3, kA, kG, false);
-    x.mesh = std::make_shared<const im::UnstructuredMesh>(im::buildMesh(raw));
-    const auto t1 = std::chrono::steady_clock::now();
-    x.flow = std::make_unique<im::MeshFlowField>(x.mesh);
-    const auto t2 = std::chrono::steady_clock::now();
-    x.build_mesh_s = std::chrono::duration<double>(t1 - t0).count();
-    x.build_bvh_s = std::chrono::duration<double>(t2 - t1).count();
-    std::mt19937_64 rng(1);
-    std::uniform_real_distribution<double> U(0.0, 1.0);
-    x.points.resize(1 << 16);
-    for (auto& p : x.points) p = {U(rng), U(rng), U(rng)};
-    return x;
-  }();
+  static Fixture f = icetraj::bench::makeBlockMeshFixture();
   return f;
 }
 
-void meshCounters(benchmark::State& st) {
-  const Fixture& f = fixture();
-  const double cells = f.mesh->cellCount();
-  st.counters["cells"] = cells;
-  st.counters["mesh_B_per_cell"] = double(f.mesh->memoryBytes()) / cells;
-  st.counters["bvh_B_per_cell"] = double(f.flow->locator().bvhBytes()) / cells;
-  st.counters["total_B_per_cell"] = double(f.mesh->memoryBytes() + f.flow->locator().bvhBytes()) / cells;
-}
-
-void perQuery(benchmark::State& st, double queries) {
-  st.SetItemsProcessed(std::int64_t(queries));
-  st.counters["ns_per_query"] =
-      benchmark::Counter(queries * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
-
-/// Interpolated velocity at a located point (what MeshFlowField::sample does).
-double interpolate(const im::UnstructuredMesh& m, const im::Location& L) {
-  if (L.status != im::LocateStatus::Inside) return 0;
-  const std::int32_t* nd = m.cellNodes(L.cell);
-  double u = 0, v = 0, w = 0;
-  for (int k = 0; k < L.nodes; ++k)
-    u += L.weights[k] * m.u()[nd[k]], v += L.weights[k] * m.v()[nd[k]], w += L.weights[k] * m.w()[nd[k]];
-  return u + v + w;
-}
+void meshCounters(benchmark::State& st) { icetraj::bench::memoryCounters(st, fixture()); }
 
 // (a) The walk: particles on straight lines through the cube (reflected at its faces), sampled
 // in tiles of 128 lanes through MeshFlowField::sample with their cell hints, as the integrator
@@ -155,26 +101,7 @@ void BM_WalkTrajectories(benchmark::State& st) {
 }
 
 // (b) Cold BVH queries at random points, then the interpolation.
-void BM_ColdBvh(benchmark::State& st) {
-  const Fixture& f = fixture();
-  const auto q = st.range(0) == 0 ? im::CellLocator::BvhQuery::PointQuery : im::CellLocator::BvhQuery::OccludedRay;
-  const im::CellLocator& loc = f.flow->locator();
-  std::size_t i = 0;
-  double queries = 0, sum = 0;
-  std::int64_t miss = 0;
-  for (auto _ : st) {
-    const im::Location L = loc.findBvh(f.points[i++ & (f.points.size() - 1)], q);
-    miss += L.status != im::LocateStatus::Inside;
-    sum += interpolate(*f.mesh, L);
-    queries += 1;
-  }
-  benchmark::DoNotOptimize(sum);
-  perQuery(st, queries);
-  st.counters["misses"] = double(miss);
-  st.counters["build_mesh_s"] = f.build_mesh_s;
-  st.counters["build_bvh_s"] = f.build_bvh_s;
-  meshCounters(st);
-}
+void BM_ColdBvh(benchmark::State& st) { icetraj::bench::coldBvhQueries(st, fixture()); }
 
 // (c) Brute force: every cell's box, then the exact test where the box holds the point.
 void BM_BruteForce(benchmark::State& st) {
@@ -196,7 +123,8 @@ void BM_BruteForce(benchmark::State& st) {
 void BM_Kernel6Dof(benchmark::State& st) {
   const Fixture& f = fixture();
   const bool mesh = st.range(0) == 1;
-  const ik::UniformFlow uniform({kA[0], kA[1], kA[2]});
+  const double* field_a = icetraj::bench::kFieldA;
+  const ik::UniformFlow uniform({field_a[0], field_a[1], field_a[2]});
   const ik::FlowField& flow = mesh ? static_cast<const ik::FlowField&>(*f.flow) : uniform;
   ik::IntegratorConfig cfg;
   cfg.model = ik::Model::Dof6;

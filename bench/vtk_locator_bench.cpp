@@ -50,7 +50,7 @@
 #include <random>
 #include <vector>
 
-#include "mesh/block_mesh.hpp"
+#include "bench/block_mesh_fixture.hpp"
 #include "mesh/cell_locator.hpp"
 #include "mesh/mesh_flow.hpp"
 
@@ -59,8 +59,8 @@ namespace im = icetraj::mesh;
 
 namespace {
 
-const double kA[3] = {3.0, 0.5, -0.2};
-const double kG[3][3] = {{0.5, -0.2, 0.1}, {0.3, 0.1, -0.4}, {-0.1, 0.2, 0.05}};
+using icetraj::bench::interpolate;
+using icetraj::bench::perQuery;
 
 /// Our cell types to VTK's (the same numbers; spelled out so a renumbering cannot slip through).
 int vtkType(im::CellType t) {
@@ -82,37 +82,21 @@ double heapBytes() {
   return double(m.uordblks) + double(m.hblkhd);
 }
 
-struct Fixture {
-  int n = 60;
-  std::shared_ptr<const im::UnstructuredMesh> mesh;
-  std::unique_ptr<im::MeshFlowField> flow;
+/// mesh_bench's mesh, our locator and points (bench/block_mesh_fixture.hpp), and VTK's grid and
+/// locator on the same mesh.
+struct Fixture : icetraj::bench::BlockMeshFixture {
   vtkSmartPointer<vtkUnstructuredGrid> grid;
   vtkSmartPointer<vtkStaticCellLocator> locator;
   const double* vel = nullptr;  // the grid's velocity, 3 per point
-  double build_mesh_s = 0, build_bvh_s = 0, build_grid_s = 0, build_vtk_s = 0;
+  double build_grid_s = 0, build_vtk_s = 0;
   double vtk_locator_bytes = 0, vtk_grid_bytes = 0;
-  std::vector<im::Vec3> points;       // random points in the cube
   std::vector<std::int32_t> hints;    // per point: the cell a quarter cell back (BM_OursWalk)
 };
 
 Fixture& fixture() {
   static Fixture f = [] {
     Fixture x;
-    if (const char* e = std::getenv("ICETRAJ_MESH_BENCH_N")) x.n = std::max(2, std::atoi(e));
-    im::BlockSpec s;
-    s.nx = s.ny = s.nz = x.n;
-    s.jitter = 0.15;
-    if (const char* e = std::getenv("ICETRAJ_MESH_BENCH_JITTER")) s.jitter = std::atof(e);
-    s.seed = 2005;
-    const auto t0 = std::chrono::steady_clock::now();
-    im::RawMesh raw = im::blockMesh(s);
-    im::addLinearField(raw, "U", 3, kA, kG, false);
-    x.mesh = std::make_shared<const im::UnstructuredMesh>(im::buildMesh(raw));
-    const auto t1 = std::chrono::steady_clock::now();
-    x.flow = std::make_unique<im::MeshFlowField>(x.mesh);
-    const auto t2 = std::chrono::steady_clock::now();
-    x.build_mesh_s = std::chrono::duration<double>(t1 - t0).count();
-    x.build_bvh_s = std::chrono::duration<double>(t2 - t1).count();
+    static_cast<icetraj::bench::BlockMeshFixture&>(x) = icetraj::bench::makeBlockMeshFixture();
 
     // The vtkUnstructuredGrid: double points, 64-bit offsets and connectivity, node velocity "U".
     const im::UnstructuredMesh& m = *x.mesh;
@@ -186,22 +170,6 @@ Fixture& fixture() {
   return f;
 }
 
-void perQuery(benchmark::State& st, double queries) {
-  st.SetItemsProcessed(std::int64_t(queries));
-  st.counters["ns_per_query"] =
-      benchmark::Counter(queries * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-}
-
-/// Interpolated velocity at a located point (what MeshFlowField::sample does), as in mesh_bench.
-double interpolate(const im::UnstructuredMesh& m, const im::Location& L) {
-  if (L.status != im::LocateStatus::Inside) return 0;
-  const std::int32_t* nd = m.cellNodes(L.cell);
-  double u = 0, v = 0, w = 0;
-  for (int k = 0; k < L.nodes; ++k)
-    u += L.weights[k] * m.u()[nd[k]], v += L.weights[k] * m.v()[nd[k]], w += L.weights[k] * m.w()[nd[k]];
-  return u + v + w;
-}
-
 /// VTK's answer: the cell (or -1) and the velocity interpolated with its weights.
 struct VtkHit {
   vtkIdType cell = -1;
@@ -238,12 +206,9 @@ void vtkCounters(benchmark::State& st) {
 
 void oursCounters(benchmark::State& st) {
   const Fixture& f = fixture();
-  const double cells = f.mesh->cellCount();
-  st.counters["cells"] = cells;
+  icetraj::bench::memoryCounters(st, f);
   st.counters["build_mesh_s"] = f.build_mesh_s;
   st.counters["build_bvh_s"] = f.build_bvh_s;
-  st.counters["bvh_B_per_cell"] = double(f.flow->locator().bvhBytes()) / cells;
-  st.counters["mesh_B_per_cell"] = double(f.mesh->memoryBytes()) / cells;
 }
 
 // VTK: FindCell with a caller-owned vtkGenericCell, then the interpolation.
@@ -266,24 +231,7 @@ void BM_VtkFindCell(benchmark::State& st) {
 }
 
 // Ours: cold BVH queries at the same points, then the interpolation (mesh_bench's BM_ColdBvh).
-void BM_OursColdBvh(benchmark::State& st) {
-  const Fixture& f = fixture();
-  const auto q = st.range(0) == 0 ? im::CellLocator::BvhQuery::PointQuery : im::CellLocator::BvhQuery::OccludedRay;
-  const im::CellLocator& loc = f.flow->locator();
-  std::size_t i = 0;
-  double queries = 0, sum = 0;
-  std::int64_t miss = 0;
-  for (auto _ : st) {
-    const im::Location L = loc.findBvh(f.points[i++ & (f.points.size() - 1)], q);
-    miss += L.status != im::LocateStatus::Inside;
-    sum += interpolate(*f.mesh, L);
-    queries += 1;
-  }
-  benchmark::DoNotOptimize(sum);
-  perQuery(st, queries);
-  st.counters["misses"] = double(miss);
-  oursCounters(st);
-}
+void BM_OursColdBvh(benchmark::State& st) { icetraj::bench::coldBvhQueries(st, fixture()); }
 
 // Ours: the walk from the hint cell (a quarter cell back) at the same points. Arg 0: find() and
 // the interpolation point by point; Arg 1: MeshFlowField::sample on tiles of 128 lanes, the hints

@@ -1,0 +1,107 @@
+#pragma once
+// What mesh_bench and vtk_locator_bench share, so that both time the same mesh and points: a unit
+// cube of n^3 hexahedra with interior nodes jittered by up to 0.15 of the spacing (n = 60 by
+// default; ICETRAJ_MESH_BENCH_N, ICETRAJ_MESH_BENCH_JITTER change them), cut by x-slab into
+// hexahedra, pyramids, wedges and tetrahedra (1,029,600 cells at n = 60), carrying a linear
+// velocity field; our MeshFlowField on it; 65,536 random points in the cube (std::mt19937_64
+// rng(1)). Also the per-query counters and the cold-BVH benchmark body both run.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "mesh/block_mesh.hpp"
+#include "mesh/cell_locator.hpp"
+#include "mesh/mesh_flow.hpp"
+
+namespace icetraj::bench {
+
+struct BlockMeshFixture {
+  int n = 60;
+  std::shared_ptr<const mesh::UnstructuredMesh> mesh;
+  std::unique_ptr<mesh::MeshFlowField> flow;
+  double build_mesh_s = 0, build_bvh_s = 0;
+  std::vector<mesh::Vec3> points;  // random points in the cube
+};
+
+/// The velocity field on the mesh: U = kFieldA + kFieldG x.
+inline constexpr double kFieldA[3] = {3.0, 0.5, -0.2};
+inline constexpr double kFieldG[3][3] = {{0.5, -0.2, 0.1}, {0.3, 0.1, -0.4}, {-0.1, 0.2, 0.05}};
+
+inline BlockMeshFixture makeBlockMeshFixture() {
+  BlockMeshFixture x;
+  if (const char* e = std::getenv("ICETRAJ_MESH_BENCH_N")) x.n = std::max(2, std::atoi(e));
+  mesh::BlockSpec s;
+  s.nx = s.ny = s.nz = x.n;
+  s.jitter = 0.15;
+  if (const char* e = std::getenv("ICETRAJ_MESH_BENCH_JITTER")) s.jitter = std::atof(e);
+  s.seed = 2005;
+  const auto t0 = std::chrono::steady_clock::now();
+  mesh::RawMesh raw = mesh::blockMesh(s);
+  mesh::addLinearField(raw, "U", 3, kFieldA, kFieldG, false);
+  x.mesh = std::make_shared<const mesh::UnstructuredMesh>(mesh::buildMesh(raw));
+  const auto t1 = std::chrono::steady_clock::now();
+  x.flow = std::make_unique<mesh::MeshFlowField>(x.mesh);
+  const auto t2 = std::chrono::steady_clock::now();
+  x.build_mesh_s = std::chrono::duration<double>(t1 - t0).count();
+  x.build_bvh_s = std::chrono::duration<double>(t2 - t1).count();
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  x.points.resize(1 << 16);
+  for (auto& p : x.points) p = {U(rng), U(rng), U(rng)};
+  return x;
+}
+
+/// Items processed and the ns_per_query counter.
+inline void perQuery(benchmark::State& st, double queries) {
+  st.SetItemsProcessed(std::int64_t(queries));
+  st.counters["ns_per_query"] =
+      benchmark::Counter(queries * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+/// Interpolated velocity at a located point (what MeshFlowField::sample does), summed.
+inline double interpolate(const mesh::UnstructuredMesh& m, const mesh::Location& L) {
+  if (L.status != mesh::LocateStatus::Inside) return 0;
+  const std::int32_t* nd = m.cellNodes(L.cell);
+  double u = 0, v = 0, w = 0;
+  for (int k = 0; k < L.nodes; ++k)
+    u += L.weights[k] * m.u()[nd[k]], v += L.weights[k] * m.v()[nd[k]], w += L.weights[k] * m.w()[nd[k]];
+  return u + v + w;
+}
+
+/// Cell count and bytes per cell of the mesh and of the BVH.
+inline void memoryCounters(benchmark::State& st, const BlockMeshFixture& f) {
+  const double cells = f.mesh->cellCount();
+  st.counters["cells"] = cells;
+  st.counters["mesh_B_per_cell"] = double(f.mesh->memoryBytes()) / cells;
+  st.counters["bvh_B_per_cell"] = double(f.flow->locator().bvhBytes()) / cells;
+  st.counters["total_B_per_cell"] = double(f.mesh->memoryBytes() + f.flow->locator().bvhBytes()) / cells;
+}
+
+/// Cold BVH queries at the random points, then the interpolation: rtcPointQuery (Arg 0) or the
+/// zero-length occluded ray (Arg 1).
+inline void coldBvhQueries(benchmark::State& st, const BlockMeshFixture& f) {
+  const auto q = st.range(0) == 0 ? mesh::CellLocator::BvhQuery::PointQuery : mesh::CellLocator::BvhQuery::OccludedRay;
+  const mesh::CellLocator& loc = f.flow->locator();
+  std::size_t i = 0;
+  double queries = 0, sum = 0;
+  std::int64_t miss = 0;
+  for (auto _ : st) {
+    const mesh::Location L = loc.findBvh(f.points[i++ & (f.points.size() - 1)], q);
+    miss += L.status != mesh::LocateStatus::Inside;
+    sum += interpolate(*f.mesh, L);
+    queries += 1;
+  }
+  benchmark::DoNotOptimize(sum);
+  perQuery(st, queries);
+  st.counters["misses"] = double(miss);
+  st.counters["build_mesh_s"] = f.build_mesh_s;
+  st.counters["build_bvh_s"] = f.build_bvh_s;
+  memoryCounters(st, f);
+}
+
+}  // namespace icetraj::bench
