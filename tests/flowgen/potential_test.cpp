@@ -469,6 +469,27 @@ TEST(PotentialWing, NonLiftingFlowOnTheCoarseWing) {
   EXPECT_LT(vz_sym, 0.2);
 }
 
+/// The coarse GLC-305 wing with its wake sheet, and the options of a lifting solve at 4 deg (CL on
+/// the mean geometric chord and the semispan).
+struct LiftingWing {
+  mesh::RawMesh mesh;
+  PotentialOptions options;
+};
+
+LiftingWing coarseLiftingWing() {
+  WingMeshSpec spec;
+  spec.section = glc305();
+  spec.wake = true;
+  LiftingWing w{meshWing(spec), {}};
+  const Planform& p = spec.planform;
+  const double area = 0.5 * (p.root_chord + p.tip_chord) * p.semispan;
+  const double alpha = 4 * kPi / 180;
+  w.options.freestream = {std::cos(alpha), std::sin(alpha), 0};
+  w.options.reference_chord = area / p.semispan;
+  w.options.reference_span = p.semispan;
+  return w;
+}
+
 // The lifting GLC-305 wing (meshWing with its wake sheet): the circulation falls towards the tip
 // and CL is of the size a swept, washed-out wing of aspect ratio 6.8 has at 4 degrees.
 // Helmbold-Diederich gives CL_alpha = 2 pi A / (2 + sqrt(A^2 (1 + tan^2 L_c/2) + 4)) = 4.45 / rad
@@ -479,17 +500,9 @@ TEST(PotentialWing, NonLiftingFlowOnTheCoarseWing) {
 // (which weights the washout by chord, not by the span loading). The band is the estimate's
 // -55%/+35%.
 TEST(PotentialWing, LiftingFlowOnTheCoarseWing) {
-  WingMeshSpec spec;
-  spec.section = glc305();
-  spec.wake = true;
-  const mesh::RawMesh m = meshWing(spec);
-  const Planform& p = spec.planform;
-  const double area = 0.5 * (p.root_chord + p.tip_chord) * p.semispan;
-  const double alpha = 4 * kPi / 180;
-  PotentialOptions o;
-  o.freestream = {std::cos(alpha), std::sin(alpha), 0};
-  o.reference_chord = area / p.semispan;  // mean geometric chord
-  o.reference_span = p.semispan;
+  const LiftingWing w = coarseLiftingWing();
+  const mesh::RawMesh& m = w.mesh;
+  const PotentialOptions& o = w.options;
   const PotentialResult r = solvePotential(m, o);
   std::printf(
       "GLC-305 wing at 4 deg (coarse): %zu cells, %lld unknowns, %zu stations, %.2f s; CL %.4f; Gamma root %.4f "
@@ -510,17 +523,9 @@ TEST(PotentialWing, LiftingFlowOnTheCoarseWing) {
 // all-stations solve (149 stations) by about 10% at 12 stations, and the circulation at each
 // station by under 7% of the root's: within the discretisation error of the coarse mesh.
 TEST(PotentialWing, GroupedWakeStationsMatchEveryStation) {
-  WingMeshSpec spec;
-  spec.section = glc305();
-  spec.wake = true;
-  const mesh::RawMesh m = meshWing(spec);
-  const Planform& p = spec.planform;
-  const double area = 0.5 * (p.root_chord + p.tip_chord) * p.semispan;
-  const double alpha = 4 * kPi / 180;
-  PotentialOptions o;
-  o.freestream = {std::cos(alpha), std::sin(alpha), 0};
-  o.reference_chord = area / p.semispan;
-  o.reference_span = p.semispan;
+  const LiftingWing w = coarseLiftingWing();
+  const mesh::RawMesh& m = w.mesh;
+  PotentialOptions o = w.options;
   o.max_wake_stations = 0;
   const PotentialResult all = solvePotential(m, o);
   o.max_wake_stations = 12;
