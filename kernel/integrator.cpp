@@ -302,6 +302,9 @@ inline void stageLoop(const Ctx& C, std::size_t i0, std::size_t i1, std::size_t 
   constexpr int D = Rhs::kDim;
   const double h = C.h;
   const double* __restrict in = S == 0 ? y0 : ys;
+  // Hoisted: a load from C inside the ternary below is conditional, which GCC's if-conversion
+  // refuses ("control flow in loop"), and the uniform loops then stayed scalar.
+  const double uwx = C.w[0], uwy = C.w[1], uwz = C.w[2], urho = C.rho;
 #pragma GCC ivdep
   for (std::size_t i = i0; i < i1; ++i) {
     double s[D], k[D];
@@ -310,10 +313,10 @@ inline void stageLoop(const Ctx& C, std::size_t i0, std::size_t i1, std::size_t 
     double wx, wy, wz, rho;
     const LaneParams p = detail::loadParams(prm, np, i);
     if constexpr (kUniform) {
-      wx = C.w[0];
-      wy = C.w[1];
-      wz = C.w[2];
-      rho = p.rho > 0.0 ? p.rho : C.rho;
+      wx = uwx;
+      wy = uwy;
+      wz = uwz;
+      rho = p.rho > 0.0 ? p.rho : urho;
     } else {
       wx = air[i];
       wy = air[np + i];
