@@ -59,6 +59,7 @@ ParticleBatch::ParticleBatch(Model model, std::size_t n) : model_(model), n_(n),
   active_.assign(np_, 0.0);
   piece0_.assign(np_, 0.0);
   switched_.assign(np_, 0.0);
+  need_.assign(np_, 0.0);
   last_switch_.assign(np_, -10.0);
   side_.assign(np_, -1.0);
   flow_flag_.assign(np_, 0);

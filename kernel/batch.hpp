@@ -116,7 +116,7 @@ class ParticleBatch {
   std::vector<double> air_;             // 3 * np_: air velocity at the stage points
   std::vector<double> rho_;             // np_: air density at the stage points
   std::vector<double> active_;          // np_: 1.0 for active lanes, 0.0 otherwise
-  std::vector<double> piece0_, switched_, last_switch_, side_;  // np_ each
+  std::vector<double> piece0_, switched_, last_switch_, side_, need_;  // np_ each
   std::vector<std::uint8_t> flow_flag_, stage_flag_, active8_;  // np_ each
   std::vector<std::int32_t> cell_stage_;
   std::int64_t steps_ = 0;

@@ -442,11 +442,37 @@ struct Integrator::Impl {
         if (act[i] != 0.0) b.cell_[i] = b.cell_stage_[i];
     }
     ++b.steps_;
-    // Cheap vectorisable screening; the rare lanes that need more go to attend().
+    // Cheap screening in one vectorised pass; the rare lanes that need more go to attend().
+    // (Done lane by lane with branches, this pass cost a quarter of a uniform 3-DOF step.)
     double* t = b.t_.data();
-    for (std::size_t i = 0; i < std::min(n, hi); ++i) {
-      if (act[i] == 0.0) continue;
-      t[i] += C.h;
+    double* need = b.need_.data();
+    const std::size_t m = std::min(n, hi);
+    {
+      const double h = C.h, t_end = C.t_max - 1e-9 * C.h;
+      const bool plane = C.has_plane;
+      const double px = C.pp[0], py = C.pp[1], pz = C.pp[2], nx = C.pn[0], ny = C.pn[1], nz = C.pn[2];
+      const double* __restrict sw = b.switched_.data();
+      const double* __restrict sd = b.side_.data();
+      const std::uint8_t* __restrict sf = b.stage_flag_.data();
+      const double* __restrict a = act;
+      double* __restrict tt = t;
+      double* __restrict nd = need;
+#pragma GCC ivdep
+      for (std::size_t i = 0; i < m; ++i) {
+        tt[i] += h * a[i];  // + 0 leaves an inactive lane's time as it is, bit for bit
+        double sum = 0;
+#pragma GCC unroll 16
+        for (int c = 0; c < D; ++c) sum += y[std::size_t(c) * np + i];
+        const double dist = nx * (y[std::size_t(col::kX) * np + i] - px) + ny * (y[std::size_t(col::kY) * np + i] - py) +
+                            nz * (y[std::size_t(col::kZ) * np + i] - pz);
+        // Bitwise, not short-circuit: branches would keep the loop scalar.
+        const bool flag = (tt[i] >= t_end) | (sw[i] != 0.0) | (sf[i] != kFlowOk) | !(sum - sum == 0.0) |
+                          (plane & (dist * sd[i] <= 0.0));
+        nd[i] = (a[i] != 0.0) & flag ? 1.0 : 0.0;
+      }
+    }
+    for (std::size_t i = 0; i < m; ++i) {
+      if (need[i] == 0.0) continue;
       if constexpr (Rhs::kPieces) {
         // A lane that switched within the last few steps too is chattering about an attracting
         // jump (the broadside Cm step at 90 deg, thesis 6.1.1.2): keep the locked step, the
@@ -456,20 +482,18 @@ struct Integrator::Impl {
             (!C.locate || b.last_switch_[i] >= static_cast<double>(b.steps_ - 1 - kChatterSteps))) {
           b.switched_[i] = 0.0;
           b.last_switch_[i] = static_cast<double>(b.steps_ - 1);
+          // Still needs attention only for another reason (time, flow flag, non-finite, plane).
+          double sum = 0;
+          for (int c = 0; c < D; ++c) sum += y[std::size_t(c) * np + i];
+          double s[D];
+          loadLane<Rhs>(y, np, i, s);
+          const bool other = t[i] >= C.t_max - 1e-9 * C.h || b.stage_flag_[i] != kFlowOk || !std::isfinite(sum) ||
+                             (C.has_plane && planeDistance(C, s) * b.side_[i] <= 0);
+          if (!other) continue;
         }
       }
-      bool need = t[i] >= C.t_max - 1e-9 * C.h || b.switched_[i] != 0.0 || b.stage_flag_[i] != kFlowOk;
-      double sum = 0;
-      for (int c = 0; c < D; ++c) sum += y[std::size_t(c) * np + i];
-      need = need || !std::isfinite(sum);
-      if (C.has_plane) {
-        double s[D];
-        loadLane<Rhs>(y, np, i, s);
-        need = need || planeDistance(C, s) * b.side_[i] <= 0;
-      }
-      if (need)
-        attend<Rhs>(C, b, i, y, y0, prm, np, b.piece0_.data(), b.switched_.data(), b.last_switch_.data(),
-                    b.side_.data(), b.steps_ - 1, t, b.cell_.data(), b.status_.data(), b.events_.data());
+      attend<Rhs>(C, b, i, y, y0, prm, np, b.piece0_.data(), b.switched_.data(), b.last_switch_.data(),
+                  b.side_.data(), b.steps_ - 1, t, b.cell_.data(), b.status_.data(), b.events_.data());
     }
   }
 
