@@ -31,7 +31,12 @@ release:
   position: [-0.3 ft, 0.4 ft, 0]
   orientation: 145.63 deg
 integration:
-  dt: 1e-4 s
+  # 5e-4 s, not the thesis' TINC = 1e-4 s: a convergence study on all 60,000 samples of this
+  # campaign (same seed, so sample i has the same inputs at every dt) against dt = 1e-4 s: at
+  # 2e-4 / 5e-4 / 1e-3 s no / no / 2 target hits changed (P = 0.1360 at all three, against a 95%
+  # interval of +-0.0027), and the 99th percentile of the crossing-height change was 2.5e-6 /
+  # 4.4e-5 / 4.4e-4 m (median 1e-10 / 1e-8 / 3e-7 m): converged, and 5x fewer steps.
+  dt: 5e-4 s
   t_max: 5 s
 stop:
   plane: {axis: x, at: 15 ft}

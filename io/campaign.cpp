@@ -1273,10 +1273,14 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
       done_count.fetch_add(1);
     };
     job.after_finish = [&] {
-      {
-        std::lock_guard<std::mutex> lk(write_mu);
+      // try_lock: while one thread writes a chunk (and syncs the checkpoint), the others go on
+      // integrating instead of queueing behind it; the writer takes every chunk that is ready,
+      // and the flush after runLanes takes what is left.
+      std::unique_lock<std::mutex> lk(write_mu, std::try_to_lock);
+      if (lk.owns_lock()) {
         if (root) flushRoot();
         else flushWorker();
+        lk.unlock();
       }
       if (root && omp_get_thread_num() == 0) progress.update(std::min(done_count.load(), n));
     };
