@@ -113,33 +113,6 @@ void checkReleasePoint(const Case& c, const kernel::FlowField& flow) {
   throw InputError(os.str());
 }
 
-/// A mesh node far faster than the freestream (flowfield.freestream, where the case gives one) is a
-/// warning on stderr, not an error; buildMesh() warns likewise against the median node speed.
-void warnFastMeshNodes(const Case& c, const kernel::FlowField& flow) {
-  if (c.flowfield.type != FlowfieldType::Mesh) return;
-  const Vec3& f = c.flowfield.mesh.freestream;
-  const double vinf = std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]);
-  const auto* mf = dynamic_cast<const mesh::MeshFlowField*>(&flow);
-  if (!mf || !(vinf > 0)) return;
-  const mesh::UnstructuredMesh& m = mf->mesh();
-  constexpr double kFactor = 5.0;
-  std::int64_t over = 0, fastest = -1;
-  double vmax = 0;
-  for (std::int32_t n = 0; n < m.nodeCount(); ++n) {
-    const Vec3 v = m.nodeVelocity(n);
-    const double sp = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    if (sp > kFactor * vinf) ++over;
-    if (sp > vmax) vmax = sp, fastest = n;
-  }
-  if (over == 0) return;
-  const Vec3 p = m.node(std::int32_t(fastest));
-  std::fprintf(stderr,
-               "icetraj: warning: %s: %lld mesh node(s) faster than %g x |flowfield.freestream| = %g m/s, up to %g m/s "
-               "at (%g, %g, %g) m: check the velocity field and flowfield.velocity_unit (%s)\n",
-               c.flowfield.mesh.file.c_str(), (long long)over, kFactor, kFactor * vinf, vmax, p[0], p[1], p[2],
-               where(c).c_str());
-}
-
 }  // namespace
 
 CampaignSetup::CampaignSetup(const Case& c) : case_(c), tables_(std::make_unique<Tables>()) {
@@ -170,7 +143,6 @@ CampaignSetup::CampaignSetup(const Case& c) : case_(c), tables_(std::make_unique
     }
   }
   checkReleasePoint(c, *flow_);
-  warnFastMeshNodes(c, *flow_);
   kernel::IntegratorConfig cfg;
   cfg.model = c.model;
   cfg.aero = c.aero.model;

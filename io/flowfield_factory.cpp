@@ -1,5 +1,7 @@
 #include "io/flowfield_factory.hpp"
 
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 
@@ -9,6 +11,31 @@
 #include "mesh/mesh_flow.hpp"
 
 namespace icetraj::io {
+
+namespace {
+
+/// A mesh node far faster than flowfield.freestream (a unit mix-up, a diverged solution, a stray
+/// cell value) is probably wrong but may be real (a jet): a warning on stderr, not an error.
+void warnFastNodes(const mesh::UnstructuredMesh& m, double vinf, const Case& c) {
+  constexpr double kFactor = 5.0;
+  std::int64_t over = 0, fastest = -1;
+  double vmax = 0;
+  for (std::int32_t n = 0; n < m.nodeCount(); ++n) {
+    const mesh::Vec3 v = m.nodeVelocity(n);
+    const double sp = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (sp > kFactor * vinf) ++over;
+    if (sp > vmax) vmax = sp, fastest = n;
+  }
+  if (over == 0) return;
+  const mesh::Vec3 p = m.node(std::int32_t(fastest));
+  std::fprintf(stderr,
+               "icetraj: warning: %s: %lld mesh node(s) faster than %g x |flowfield.freestream| = %g m/s, up to %g m/s "
+               "at (%g, %g, %g) m: check the velocity field and flowfield.velocity_unit (%s)\n",
+               c.flowfield.mesh.file.c_str(), (long long)over, kFactor, kFactor * vinf, vmax, p[0], p[1], p[2],
+               c.loc.str().c_str());
+}
+
+}  // namespace
 
 std::unique_ptr<kernel::FlowField> makeFlow(const Case& c) {
   const FlowfieldSpec& f = c.flowfield;
@@ -34,8 +61,12 @@ std::unique_ptr<kernel::FlowField> makeFlow(const Case& c) {
         throw InputError("flowfield.file: " + m.file +
                          " does not exist yet: flowfield.generate makes it on first use in icetraj-batch, or run "
                          "icetraj-flowgen on the case (this program or library was built without flowgen)");
+      const double vinf = std::sqrt(m.freestream[0] * m.freestream[0] + m.freestream[1] * m.freestream[1] +
+                                    m.freestream[2] * m.freestream[2]);
+      mo.warn_fast_nodes = !(vinf > 0);  // checked here against the freestream instead
       mesh::UnstructuredMesh um = mesh::buildMesh(readMeshFile(m.file), mo);
       for (const auto& w : um.warnings()) std::fprintf(stderr, "icetraj: warning: %s: %s\n", m.file.c_str(), w.c_str());
+      if (vinf > 0) warnFastNodes(um, vinf, c);
       mesh::MeshFlowOptions fo;
       fo.outside = m.outside == "freestream" ? mesh::OutsidePolicy::Freestream : mesh::OutsidePolicy::Stop;
       fo.freestream = m.freestream;

@@ -489,7 +489,7 @@ UnstructuredMesh buildMesh(const RawMesh& raw, const MeshOptions& opt) {
   }
   // A node speed far beyond the typical one (a unit mix-up, a diverged solution, a stray cell value)
   // is probably wrong but may be real (a jet): a warning, not an error, naming the fastest node.
-  if (!opt.velocity.empty()) {
+  if (!opt.velocity.empty() && opt.warn_fast_nodes) {
     std::vector<double> speed;
     speed.reserve(nn);
     std::size_t fastest = 0;

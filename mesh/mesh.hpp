@@ -49,6 +49,10 @@ struct MeshOptions {
   /// point location (2-3x faster on large meshes). Cell indices then differ from the file's:
   /// UnstructuredMesh::fileCellId(c) maps back (use it for anything a user reads).
   bool reorder = true;
+  /// Warn of nodes faster than 5x the median node speed. Off where the caller checks the speeds
+  /// against a freestream it knows (io's makeFlow does, with flowfield.freestream), so that one
+  /// node is not warned about twice.
+  bool warn_fast_nodes = true;
 };
 
 /**

@@ -155,7 +155,7 @@ MeshFlowField::HullFace MeshFlowField::hullFaceAt(const Vec3& p, std::int32_t hi
     for (int f = 0; f < m.faceCount(L.cell); ++f) {
       const std::int32_t nb = m.neighbour(L.cell, f);
       if (!UnstructuredMesh::isBoundary(nb) || UnstructuredMesh::boundaryIndex(nb) != L.boundary) continue;
-      Vec3 n;
+      Vec3 n{0, 0, 0};  // (left unset for a degenerate face, whose distance is -inf)
       const double d = outsideDistance(m, L.cell, f, p, &n);
       if (h.face < 0 || d > best) best = d, h.cell = L.cell, h.face = f, normal = n;
     }

@@ -40,10 +40,12 @@ add_test(NAME bad_input_warn_fast_node
          COMMAND icetraj-probe ${_bad_dir}/warnings/fast_node.vtk --points ${_bad_dir}/points.csv)
 set_tests_properties(bad_input_warn_fast_node PROPERTIES LABELS bad_inputs TIMEOUT 60
   PASS_REGULAR_EXPRESSION "warning: .*fast_node.vtk: 1 node faster than 5 x the median node speed .* at node 2")
-# The same node against flowfield.freestream (io/campaign.cpp): the run goes on, with a warning.
+# The same node against flowfield.freestream (io/flowfield_factory.cpp): the run goes on, with one
+# warning (not a second one against the median node speed).
 add_test(NAME bad_input_warn_fast_node_freestream
          COMMAND icetraj-batch ${_bad_dir}/warnings/fast_node_freestream.yaml --quiet --no-plots
                  --out ${PROJECT_BINARY_DIR}/bad_inputs/warn_fast_node_freestream
          WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 set_tests_properties(bad_input_warn_fast_node_freestream PROPERTIES LABELS bad_inputs TIMEOUT 60
-  PASS_REGULAR_EXPRESSION "warning: .*fast_node.vtk: 1 mesh node\\(s\\) faster than 5 x \\|flowfield.freestream\\| = 7.5 m/s")
+  PASS_REGULAR_EXPRESSION "warning: .*fast_node.vtk: 1 mesh node\\(s\\) faster than 5 x \\|flowfield.freestream\\| = 7.5 m/s"
+  FAIL_REGULAR_EXPRESSION "median node speed")
