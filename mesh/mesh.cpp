@@ -1,6 +1,7 @@
 #include "mesh/mesh.hpp"
 
 #include <algorithm>
+#include <parallel/algorithm>
 #include <cctype>
 #include <cmath>
 #include <limits>
@@ -323,8 +324,14 @@ UnstructuredMesh buildMesh(const RawMesh& raw, const MeshOptions& opt) {
     std::int64_t pos[kTypes] = {}, neg[kTypes] = {};
     std::int64_t first_neg[kTypes];
     std::fill(first_neg, first_neg + kTypes, -1);
-    double X[elements::kMaxNodes][3];
-    for (std::size_t c = 0; c < nc; ++c) {
+    // The Jacobians in parallel (a third of loading a 1.4M-cell mesh on one thread); the verdicts
+    // in cell order after, so that the first bad cell is the one reported whatever the threads.
+    enum : std::int8_t { kPositive = 0, kNegative = 1, kZero = 2, kTwisted = 3 };
+    std::vector<std::int8_t> verdict(nc), at(nc);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t ci = 0; ci < std::int64_t(nc); ++ci) {
+      const std::size_t c = std::size_t(ci);
+      double X[elements::kMaxNodes][3];
       const CellType t = m.type_[c];
       m.gatherNodes(static_cast<std::int32_t>(c), X);
       const int k = nodeCount(t);
@@ -347,19 +354,36 @@ UnstructuredMesh buildMesh(const RawMesh& raw, const MeshOptions& opt) {
           ++nzero, at_zero = at_zero < 0 ? i : at_zero;
       }
       if (nzero > 0 || !(diag2 > 0)) {
+        verdict[c] = kZero;
+        at[c] = std::int8_t(at_zero);
+      } else if (npos > 0 && nneg > 0) {
+        verdict[c] = kTwisted;
+        at[c] = std::int8_t(at_neg);
+      } else {
+        verdict[c] = nneg > 0 ? kNegative : kPositive;
+        at[c] = -1;
+      }
+    }
+    for (std::size_t c = 0; c < nc; ++c) {
+      const CellType t = m.type_[c];
+      const int k = nodeCount(t);
+      if (verdict[c] == kZero) {
+        const int at_zero = at[c];
         std::string where = at_zero == k ? std::string("its centre") : "its node " + std::to_string(at_zero);
         if (at_zero < k && at_zero >= 0)
           where += " (node id " + std::to_string(m.cellNodes(std::int32_t(c))[at_zero]) + ")";
         fail(cellName(c) + " has zero volume (its Jacobian vanishes at " + where + ")");
       }
-      if (npos > 0 && nneg > 0) {
+      if (verdict[c] == kTwisted) {
+        const int at_neg = at[c];
         const std::string where = at_neg == k ? std::string("its centre")
                                               : "local node " + std::to_string(at_neg) + " (node id " +
                                                     std::to_string(m.cellNodes(std::int32_t(c))[at_neg]) + ")";
         fail(cellName(c) + " is inverted or twisted: its Jacobian is negative at " + where + " and positive elsewhere");
       }
+      const bool nneg = verdict[c] == kNegative;
       const int ti = int(t);
-      if (nneg > 0) {
+      if (nneg) {
         ++neg[ti];
         if (first_neg[ti] < 0) first_neg[ti] = std::int64_t(c);
       } else {
@@ -610,7 +634,14 @@ UnstructuredMesh buildMesh(const RawMesh& raw, const MeshOptions& opt) {
       }
     }
   }
-  std::sort(faces.begin(), faces.end(), [](const FaceEntry& a, const FaceEntry& b) { return keyLess(a, b); });
+  // On all threads (libstdc++'s parallel mode: the sort was a fifth of loading a 1.4M-cell
+  // mesh); the cell and local face break ties, so the order and any message are the same whatever
+  // the thread count.
+  __gnu_parallel::sort(faces.begin(), faces.end(), [](const FaceEntry& a, const FaceEntry& b) {
+    if (keyLess(a, b)) return true;
+    if (keyLess(b, a)) return false;
+    return a.cell != b.cell ? a.cell < b.cell : a.local < b.local;
+  });
   std::vector<FaceEntry> hull;
   for (std::size_t i = 0; i < faces.size();) {
     std::size_t j = i + 1;
