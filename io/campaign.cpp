@@ -105,7 +105,10 @@ void checkReleasePoint(const Case& c, const kernel::FlowField& flow) {
   } else if (s.flag == kernel::kFlowOutside) {
     os << "outside the flowfield";
   } else if (s.flag == kernel::kFlowWall) {
-    os << "inside a wall of the flowfield (the body of the analytic field)";
+    if (!c.stop.impact_surfaces.empty())
+      os << "inside a wall (the analytic field's body or stop.impact_surfaces " << c.stop.impact_surfaces << ")";
+    else
+      os << "inside a wall of the flowfield (the body of the analytic field)";
   } else {
     os << "where the flowfield cannot be evaluated";
   }
@@ -126,6 +129,8 @@ CampaignSetup::CampaignSetup(const Case& c) : case_(c), tables_(std::make_unique
   try {
     flow_ = makeFlow(c);
   } catch (const InputError& e) {
+    const std::string msg = e.what();
+    if (msg.rfind("stop.impact_surfaces: ", 0) == 0) throw InputError(msg + " (" + where(c) + ")");
     rethrowFor("flowfield", c.flowfield.type == FlowfieldType::Mesh ? c.flowfield.mesh.file : std::string(), c, e);
   }
   try {

@@ -121,6 +121,7 @@ struct StopSpec {
   std::optional<StopPlaneSpec> plane;  // absent: run to t_max
   bool on_impact = true;
   std::string impact_surfaces;         // resolved path; empty when absent
+  double impact_surfaces_scale = 1.0;  // SI metres per unit of that file (default: the case's length unit)
 };
 
 enum class TargetShape : std::uint8_t { Circle, Rectangle, Polygon };

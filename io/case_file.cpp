@@ -962,7 +962,18 @@ void parseStop(Ctx& ctx, const Val& v, Case& c) {
     s.plane = plane;
   }
   if (const Val* p = m.find("on_impact")) s.on_impact = readBool(ctx, *p);
-  if (const Val* p = m.find("impact_surfaces")) s.impact_surfaces = readPath(ctx, *p);
+  if (const Val* p = m.find("impact_surfaces")) {
+    // A path, coordinates in the case's length unit (ft with units: us), or {file, length_unit}.
+    s.impact_surfaces_scale = ctx.units == UnitSystem::US ? 0.3048 : 1.0;
+    if (p->node.IsMap()) {
+      const MapView sm(ctx, *p);
+      sm.allowOnly({"file", "length_unit"});
+      s.impact_surfaces = readPath(ctx, sm.require("file", "a closed triangle surface (.stl or .obj)"));
+      if (const Val* u = sm.find("length_unit")) s.impact_surfaces_scale = readUnitScale(ctx, *u, kLength);
+    } else {
+      s.impact_surfaces = readPath(ctx, *p);
+    }
+  }
 }
 
 void checkOnPlane(const Ctx& ctx, const Case& c, const TargetSpec& t, const std::string& path, const Vec3& x,
@@ -1698,6 +1709,7 @@ std::string caseToJson(const Case& c) {
   }
   w.field("on_impact", c.stop.on_impact);
   w.field("impact_surfaces", c.stop.impact_surfaces);
+  if (!c.stop.impact_surfaces.empty()) w.field("impact_surfaces_length_scale", c.stop.impact_surfaces_scale);
   w.endObject();
 
   w.key("targets");

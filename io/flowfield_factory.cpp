@@ -9,6 +9,8 @@
 #include "kernel/error.hpp"
 #include "mesh/mesh.hpp"
 #include "mesh/mesh_flow.hpp"
+#include "mesh/surface_walls.hpp"
+#include "io/surface_file.hpp"
 
 namespace icetraj::io {
 
@@ -35,9 +37,37 @@ void warnFastNodes(const mesh::UnstructuredMesh& m, double vinf, const Case& c) 
                c.loc.str().c_str());
 }
 
+std::unique_ptr<kernel::FlowField> makeAir(const Case& c);
+
 }  // namespace
 
 std::unique_ptr<kernel::FlowField> makeFlow(const Case& c) {
+  std::unique_ptr<kernel::FlowField> air = makeAir(c);
+  if (c.stop.impact_surfaces.empty()) return air;
+  const std::string& file = c.stop.impact_surfaces;
+  if (c.flowfield.type == FlowfieldType::Mesh)
+    throw InputError("stop.impact_surfaces: " + file +
+                     ": surfaces are walls for uniform and analytic flowfields; a mesh flowfield's walls are its "
+                     "boundaries (flowfield.walls)");
+  kernel::TriangleSurface s;
+  try {
+    s = readSurface(file);
+    for (auto& v : s.vertices)
+      for (double& x : v) x *= c.stop.impact_surfaces_scale;
+    kernel::polyhedron(s, 1.0);  // closed and consistently oriented, or a message naming the edge
+  } catch (const InputError& e) {
+    std::string msg = e.what();
+    if (msg.find(file) == std::string::npos) msg = file + ": " + msg;
+    throw InputError("stop.impact_surfaces: " + msg);
+  }
+  const std::string name = std::filesystem::path(file).stem().string();
+  return std::make_unique<mesh::WalledFlowField>(std::move(air),
+                                                 std::make_shared<const mesh::SurfaceWalls>(std::move(s), name));
+}
+
+namespace {
+
+std::unique_ptr<kernel::FlowField> makeAir(const Case& c) {
   const FlowfieldSpec& f = c.flowfield;
   switch (f.type) {
     case FlowfieldType::Uniform: return std::make_unique<kernel::UniformFlow>(f.velocity);
@@ -75,5 +105,7 @@ std::unique_ptr<kernel::FlowField> makeFlow(const Case& c) {
   }
   throw InputError("flowfield.type: unknown");
 }
+
+}  // namespace
 
 }  // namespace icetraj::io

@@ -1167,5 +1167,56 @@ output: {trajectories: 0, plots: false, dir: )yaml" + (dir / "out").string() + "
   EXPECT_TRUE(fs::is_regular_file(dir / "out" / "impacts.vtu"));
 }
 
+TEST(CampaignImpacts, DroppedOntoAnImpactSurfaceInUniformFlow) {
+  // stop.impact_surfaces: the unit cube [0, 1]^3 of tests/data/shapes/cube.stl as a wall in still
+  // air. Dropped from rest at height h above its top face y = 1, a fragment strikes it at
+  // t = sqrt(2 h / g), y = 1 (RK4 and the Hermite path are exact for constant acceleration; the
+  // bisection locates the entry to 2^-50 of a step). The second run reads the same file in feet.
+  const std::string stl = std::string(ICETRAJ_SOURCE_DIR) + "/tests/data/shapes/cube.stl";
+  for (const bool feet : {false, true}) {
+    const double unit = feet ? kFt : 1.0;
+    const std::string surfaces =
+        feet ? "{file: " + stl + ", length_unit: ft}" : stl;
+    const std::string text = R"yaml(units: si
+model: 6dof
+flowfield: {type: uniform, velocity: [0, 0, 0]}
+gravity: [0, -9.80665, 0]
+fragment: {shape: square_plate, length: 0.01, thickness: 0.002}
+aero: {model: none}
+release: {position: [)yaml" + std::to_string(0.4 * unit) + ", " + std::to_string(3.0 * unit) + ", " +
+                             std::to_string(0.45 * unit) + R"yaml(]}
+integration: {dt: 1e-3, t_max: 2}
+stop: {impact_surfaces: )yaml" + surfaces + R"yaml(}
+monte_carlo: {samples: 1, seed: 1}
+output: {trajectories: 0}
+)yaml";
+    const Case c = parseCase(text, "test.yaml");
+    const SampleResult r = runCampaign(c, memoryOnly()).samples.at(0);
+    ASSERT_EQ(r.status, ik::Status::Impact) << (feet ? "ft" : "m");
+    const double h = 2.0 * unit;
+    EXPECT_NEAR(r.t, std::sqrt(2 * h / 9.80665), 1e-9);
+    EXPECT_NEAR(r.position[1], 1.0 * unit, 1e-9);
+    EXPECT_NEAR(r.position[0], 0.4 * unit, 1e-12);
+  }
+  // A release point inside the wall is refused up front; a mesh flowfield takes no surfaces.
+  const std::string inside = R"yaml(units: si
+model: 6dof
+flowfield: {type: uniform, velocity: [0, 0, 0]}
+fragment: {shape: square_plate, length: 0.01, thickness: 0.002}
+aero: {model: none}
+release: {position: [0.5, 0.5, 0.5]}
+integration: {dt: 1e-3, t_max: 1}
+stop: {impact_surfaces: )yaml" + stl + R"yaml(}
+monte_carlo: {samples: 1, seed: 1}
+)yaml";
+  try {
+    runCampaign(parseCase(inside, "test.yaml"), memoryOnly());
+    ADD_FAILURE() << "a release point inside the surface was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("inside a wall"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cube.stl"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace icetraj::io
