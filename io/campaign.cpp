@@ -27,6 +27,7 @@
 #include "io/aero_csv.hpp"
 #include "io/flowfield_factory.hpp"
 #include "io/impact_tally.hpp"
+#include "mesh/surface_walls.hpp"
 #include "io/case_file.hpp"
 #include "io/outputs.hpp"
 #include "io/sampling.hpp"
@@ -114,6 +115,27 @@ void checkReleasePoint(const Case& c, const kernel::FlowField& flow) {
   }
   os << " (" << where(c) << ")";
   throw InputError(os.str());
+}
+
+/// Impacts on stop.impact_surfaces. In an analytic flowfield an impact point on the body (within
+/// 1e-6 of its radius) is the body's, and is counted as unassigned: it has no surface name.
+ImpactTally tallySurfaceImpacts(const Case& c, const mesh::WalledFlowField& flow, const std::vector<SampleResult>& samples) {
+  ImpactTally t;
+  t.samples = std::int64_t(samples.size());
+  t.boundaries.push_back({flow.walls().name(), 0});
+  const FlowfieldSpec& f = c.flowfield;
+  for (const SampleResult& r : samples) {
+    if (r.status != kernel::Status::Impact) continue;
+    bool body = false;
+    if (f.type == FlowfieldType::Analytic) {
+      double d2 = 0;
+      for (int a = 0; a < 3; ++a)
+        if (f.analytic_kind == AnalyticKind::Sphere || a < 2) d2 += (r.position[a] - f.center[a]) * (r.position[a] - f.center[a]);
+      body = std::sqrt(d2) <= f.radius * (1 + 1e-6);
+    }
+    ++(body ? t.unassigned : t.boundaries[0].impacts);
+  }
+  return t;
 }
 
 }  // namespace
@@ -1341,6 +1363,9 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
       const ImpactTally impacts = tallyImpacts(*mesh_flow, res.samples);
       writeImpactsVtu((dir / "impacts.vtu").string(), *mesh_flow, impacts);
       summary = withMember(std::move(summary), "impacts", impactsJson(impacts));
+    } else if (const auto* walled = dynamic_cast<const mesh::WalledFlowField*>(&setup.flow())) {
+      // stop.impact_surfaces: per surface name in summary.json, like a mesh's wall boundaries.
+      summary = withMember(std::move(summary), "impacts", impactsJson(tallySurfaceImpacts(c, *walled, res.samples)));
     }
     writeFileAtomic(dir / "summary.json", withStopFields(std::move(summary), c, res, stop_hits));
     writeTrajectories(c.output.dir, res.trajectories, c.model);

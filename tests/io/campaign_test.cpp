@@ -1169,34 +1169,56 @@ output: {trajectories: 0, plots: false, dir: )yaml" + (dir / "out").string() + "
 
 TEST(CampaignImpacts, DroppedOntoAnImpactSurfaceInUniformFlow) {
   // stop.impact_surfaces: the unit cube [0, 1]^3 of tests/data/shapes/cube.stl as a wall in still
-  // air. Dropped from rest at height h above its top face y = 1, a fragment strikes it at
-  // t = sqrt(2 h / g), y = 1 (RK4 and the Hermite path are exact for constant acceleration; the
-  // bisection locates the entry to 2^-50 of a step). The second run reads the same file in feet.
+  // air. Dropped from rest at height h above its top face y = 1, a fragment released over the
+  // cube (x in [0, 1]) strikes it at t = sqrt(2 h / g), y = 1 (RK4 and the Hermite path are exact
+  // for constant acceleration; the bisection locates the entry to 2^-50 of a step); one released
+  // beside it falls past until t_max. summary.json counts the impacts under the surface's name.
+  // The second run reads the same file in feet.
   const std::string stl = std::string(ICETRAJ_SOURCE_DIR) + "/tests/data/shapes/cube.stl";
   for (const bool feet : {false, true}) {
     const double unit = feet ? kFt : 1.0;
-    const std::string surfaces =
-        feet ? "{file: " + stl + ", length_unit: ft}" : stl;
+    const std::string surfaces = feet ? "{file: " + stl + ", length_unit: ft}" : stl;
     const std::string text = R"yaml(units: si
 model: 6dof
 flowfield: {type: uniform, velocity: [0, 0, 0]}
 gravity: [0, -9.80665, 0]
 fragment: {shape: square_plate, length: 0.01, thickness: 0.002}
 aero: {model: none}
-release: {position: [)yaml" + std::to_string(0.4 * unit) + ", " + std::to_string(3.0 * unit) + ", " +
-                             std::to_string(0.45 * unit) + R"yaml(]}
-integration: {dt: 1e-3, t_max: 2}
+release: {position: [0, )yaml" + std::to_string(3.0 * unit) + ", " + std::to_string(0.45 * unit) + R"yaml(]}
+integration: {dt: 1e-3, t_max: 1}
 stop: {impact_surfaces: )yaml" + surfaces + R"yaml(}
-monte_carlo: {samples: 1, seed: 1}
+monte_carlo:
+  samples: 200
+  seed: 7
+  vary:
+    release.position[0]: {uniform: [)yaml" + std::to_string(-0.5 * unit) + ", " + std::to_string(1.5 * unit) + R"yaml(]}
 output: {trajectories: 0}
 )yaml";
-    const Case c = parseCase(text, "test.yaml");
-    const SampleResult r = runCampaign(c, memoryOnly()).samples.at(0);
-    ASSERT_EQ(r.status, ik::Status::Impact) << (feet ? "ft" : "m");
-    const double h = 2.0 * unit;
-    EXPECT_NEAR(r.t, std::sqrt(2 * h / 9.80665), 1e-9);
-    EXPECT_NEAR(r.position[1], 1.0 * unit, 1e-9);
-    EXPECT_NEAR(r.position[0], 0.4 * unit, 1e-12);
+    const fs::path dir = freshDir(feet ? "surface_ft" : "surface_m");
+    Case c = parseCase(text, "test.yaml");
+    c.output.dir = (dir / "out").string();
+    CampaignOptions o = memoryOnly(2, 64);
+    o.write_outputs = true;
+    const CampaignResult res = runCampaign(c, o);
+    int over = 0;
+    for (const SampleResult& r : res.samples) {
+      const double x0 = r.varied.at(0) / unit;
+      if (x0 > 1e-6 && x0 < 1 - 1e-6) {
+        ++over;
+        ASSERT_EQ(r.status, ik::Status::Impact) << "x0 " << x0 << (feet ? " ft" : " m");
+        EXPECT_NEAR(r.t, std::sqrt(2 * 2.0 * unit / 9.80665), 1e-9);
+        EXPECT_NEAR(r.position[1], 1.0 * unit, 1e-9);
+        EXPECT_NEAR(r.position[0], r.varied[0], 1e-12);
+      } else if (x0 < -1e-6 || x0 > 1 + 1e-6) {
+        EXPECT_EQ(r.status, ik::Status::Timeout) << "x0 " << x0;
+      }
+    }
+    EXPECT_GT(over, 60);
+    const std::string summary = slurp(dir / "out" / "summary.json");
+    EXPECT_NE(summary.find("\"impacts\": {\"samples\": 200, \"unassigned\": 0, \"boundaries\": [{\"name\": \"cube\", "
+                           "\"impacts\": " + std::to_string(over) + ","),
+              std::string::npos)
+        << summary;
   }
   // A release point inside the wall is refused up front; a mesh flowfield takes no surfaces.
   const std::string inside = R"yaml(units: si
