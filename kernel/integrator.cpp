@@ -160,6 +160,189 @@ void relocateSwitch(const Ctx& C, const double* y0, const double* y1locked, doub
   std::copy(yb, yb + D, out);
 }
 
+// ---- relocateSwitch for many lanes at once (uniform flowfields) --------------------------
+// A tumbling plate crosses a piece every 15-20 steps, and lane by lane the relocation was 40%
+// of a uniform 3-DOF campaign at dt 5e-4 s. Here every lane of the batch that switched in this
+// step is gathered into compact columns and relocated in loops over lanes that vectorise like
+// the stage loops: the same arithmetic as relocateSwitch() lane by lane (each lane keeps its own
+// bracket, iteration count and switch count; a finished lane is held by selects), so a lane's
+// result does not depend on which lanes it is relocated with.
+
+/// Columns of the compact relocation workspace, each `stride` long (stride: lanes, padded).
+struct RelocColumns {
+  double *ya, *yb, *f0, *f1, *prm;  // D, D, D, D, par::kCount columns
+  double *piece, *rem, *live, *g0, *g1, *a, *b, *fa, *fb, *side, *run, *rho;
+  static constexpr int kScalars = 12;
+};
+
+inline std::size_t relocWorkspaceSize(int D, std::size_t np) {
+  return (4 * std::size_t(D) + par::kCount + RelocColumns::kScalars) * np;
+}
+
+template <class Rhs>
+ICETRAJ_INLINE void rk4Uniform(const RhsContext& rc, double wx, double wy, double wz, const double* s0, double h,
+                               const LaneParams& p, double rho, double lock, double* out) {
+  constexpr int D = Rhs::kDim;
+  double k[D], s[D], acc[D];
+  Rhs::eval(rc, s0, wx, wy, wz, rho, p, lock, k);
+#pragma GCC unroll 16
+  for (int c = 0; c < D; ++c) {
+    acc[c] = s0[c] + h / 6 * k[c];
+    s[c] = s0[c] + h / 2 * k[c];
+  }
+  Rhs::eval(rc, s, wx, wy, wz, rho, p, lock, k);
+#pragma GCC unroll 16
+  for (int c = 0; c < D; ++c) {
+    acc[c] += h / 3 * k[c];
+    s[c] = s0[c] + h / 2 * k[c];
+  }
+  Rhs::eval(rc, s, wx, wy, wz, rho, p, lock, k);
+#pragma GCC unroll 16
+  for (int c = 0; c < D; ++c) {
+    acc[c] += h / 3 * k[c];
+    s[c] = s0[c] + h * k[c];
+  }
+  Rhs::eval(rc, s, wx, wy, wz, rho, p, lock, k);
+#pragma GCC unroll 16
+  for (int c = 0; c < D; ++c) out[c] = acc[c] + h / 6 * k[c];
+}
+
+/// Relocates the switches of lanes[0, count) (uniform flow): y0 the step's start, y the locked
+/// step's end, replaced by the relocated end. ws: relocWorkspaceSize(D, np) doubles.
+template <class Rhs>
+void relocateUniformLanes(const Ctx& C, const double* y0, double* y, const double* prm, std::size_t np,
+                          const double* piece0, const std::uint32_t* lanes, std::size_t count, double* ws) {
+  constexpr int D = Rhs::kDim;
+  const std::size_t R = (count + ParticleBatch::kLanes - 1) / ParticleBatch::kLanes * ParticleBatch::kLanes;
+  RelocColumns k;
+  double* w = ws;
+  auto take = [&](std::size_t n) {
+    double* p = w;
+    w += n * R;
+    return p;
+  };
+  k.ya = take(D), k.yb = take(D), k.f0 = take(D), k.f1 = take(D), k.prm = take(par::kCount);
+  k.piece = take(1), k.rem = take(1), k.live = take(1), k.g0 = take(1), k.g1 = take(1), k.a = take(1), k.b = take(1);
+  k.fa = take(1), k.fb = take(1), k.side = take(1), k.run = take(1), k.rho = take(1);
+  for (std::size_t l = 0; l < R; ++l) {  // padding lanes repeat the last lane
+    const std::size_t i = lanes[l < count ? l : count - 1];
+    for (int c = 0; c < D; ++c) {
+      k.ya[std::size_t(c) * R + l] = y0[std::size_t(c) * np + i];
+      k.yb[std::size_t(c) * R + l] = y[std::size_t(c) * np + i];
+    }
+    for (int q = 0; q < par::kCount; ++q) k.prm[std::size_t(q) * R + l] = prm[std::size_t(q) * np + i];
+    const double lr = prm[std::size_t(par::kAirDensity) * np + i];
+    k.rho[l] = lr > 0.0 ? lr : C.rho;
+    k.piece[l] = piece0[i];
+    k.rem[l] = C.h;
+    k.live[l] = 1.0;
+  }
+  const RhsContext rc = C.rhs;
+  const double wx = C.w[0], wy = C.w[1], wz = C.w[2];
+  double* __restrict ya = k.ya;
+  double* __restrict yb = k.yb;
+  double* __restrict f0 = k.f0;
+  double* __restrict f1 = k.f1;
+  const double* __restrict pr = k.prm;
+  double* __restrict piece = k.piece;
+  double* __restrict rem = k.rem;
+  double* __restrict live = k.live;
+  double* __restrict g0 = k.g0;
+  double* __restrict g1 = k.g1;
+  double* __restrict A = k.a;
+  double* __restrict B = k.b;
+  double* __restrict FA = k.fa;
+  double* __restrict FB = k.fb;
+  double* __restrict side = k.side;
+  double* __restrict run = k.run;
+  const double* __restrict rho = k.rho;
+  auto any = [&](const double* m) {
+    for (std::size_t l = 0; l < R; ++l)
+      if (m[l] != 0.0) return true;
+    return false;
+  };
+  for (int sw = 0; sw < 3; ++sw) {
+#pragma GCC ivdep
+    for (std::size_t l = 0; l < R; ++l) {
+      double sa[D], sb[D];
+#pragma GCC unroll 16
+      for (int c = 0; c < D; ++c) sa[c] = ya[std::size_t(c) * R + l], sb[c] = yb[std::size_t(c) * R + l];
+      const double e0 = Rhs::exitValue(sa, wx, wy, wz, piece[l]);
+      const double e1 = Rhs::exitValue(sb, wx, wy, wz, piece[l]);
+      g0[l] = e0;
+      g1[l] = e1;
+      // grazing or no switch left: the lane keeps its step (relocateSwitch's break)
+      live[l] = (live[l] != 0.0) & (e1 > 0) & (e0 <= 0) ? 1.0 : 0.0;
+    }
+    if (!any(live)) break;
+#pragma GCC ivdep
+    for (std::size_t l = 0; l < R; ++l) {
+      double sa[D], sb[D], ka[D], kb[D];
+#pragma GCC unroll 16
+      for (int c = 0; c < D; ++c) sa[c] = ya[std::size_t(c) * R + l], sb[c] = yb[std::size_t(c) * R + l];
+      const LaneParams p = detail::loadParams(pr, R, l);
+      Rhs::eval(rc, sa, wx, wy, wz, rho[l], p, piece[l], ka);
+      Rhs::eval(rc, sb, wx, wy, wz, rho[l], p, piece[l], kb);
+#pragma GCC unroll 16
+      for (int c = 0; c < D; ++c) f0[std::size_t(c) * R + l] = ka[c], f1[std::size_t(c) * R + l] = kb[c];
+      A[l] = 0, B[l] = 1, FA[l] = g0[l], FB[l] = g1[l], side[l] = 0;  // illinois() from its start
+      run[l] = live[l];
+    }
+    for (int it = 0; it < 80; ++it) {
+#pragma GCC ivdep
+      for (std::size_t l = 0; l < R; ++l) {
+        const double a = A[l], b = B[l], fa = FA[l], fb = FB[l], sd = side[l];
+        const bool r = (run[l] != 0.0) & (b - a > 1e-13);
+        const double c0 = (fa * b - fb * a) / (fa - fb);
+        const double c = (c0 > a) & (c0 < b) ? c0 : 0.5 * (a + b);
+        const double t2 = c * c, t3 = t2 * c, h = rem[l];
+        const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + c, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
+        double yt[D];
+#pragma GCC unroll 16
+        for (int q = 0; q < D; ++q) {
+          const std::size_t j = std::size_t(q) * R + l;
+          yt[q] = h00 * ya[j] + h10 * h * f0[j] + h01 * yb[j] + h11 * h * f1[j];
+        }
+        const double fc = Rhs::exitValue(yt, wx, wy, wz, piece[l]);
+        const bool pos = fc > 0;
+        A[l] = r & !pos ? c : a;
+        B[l] = r & pos ? c : b;
+        FA[l] = r ? (pos ? (sd == -1.0 ? fa * 0.5 : fa) : fc) : fa;
+        FB[l] = r ? (pos ? fc : (sd == 1.0 ? fb * 0.5 : fb)) : fb;
+        side[l] = r ? (pos ? -1.0 : 1.0) : sd;
+        run[l] = r ? 1.0 : 0.0;
+      }
+      if (!any(run)) break;
+    }
+#pragma GCC ivdep
+    for (std::size_t l = 0; l < R; ++l) {
+      double sa[D], sb[D], mid[D], end[D];
+#pragma GCC unroll 16
+      for (int c = 0; c < D; ++c) sa[c] = ya[std::size_t(c) * R + l], sb[c] = yb[std::size_t(c) * R + l];
+      const LaneParams p = detail::loadParams(pr, R, l);
+      const double th = B[l];  // the first point past the switch, as illinois() returns
+      const double next = Rhs::pieceAt(sb, wx, wy, wz);
+      rk4Uniform<Rhs>(rc, wx, wy, wz, sa, th * rem[l], p, rho[l], piece[l], mid);
+      const double r2 = (1 - th) * rem[l];
+      rk4Uniform<Rhs>(rc, wx, wy, wz, mid, r2, p, rho[l], next, end);
+      const bool go = live[l] != 0.0;
+#pragma GCC unroll 16
+      for (int c = 0; c < D; ++c) {
+        const std::size_t j = std::size_t(c) * R + l;
+        ya[j] = go ? mid[c] : ya[j];
+        yb[j] = go ? end[c] : yb[j];
+      }
+      rem[l] = go ? r2 : rem[l];
+      piece[l] = go ? next : piece[l];
+      live[l] = go & (Rhs::pieceAt(end, wx, wy, wz) != next) ? 1.0 : 0.0;
+    }
+  }
+  for (std::size_t l = 0; l < count; ++l) {
+    const std::size_t i = lanes[l];
+    for (int c = 0; c < D; ++c) y[std::size_t(c) * np + i] = yb[std::size_t(c) * R + l];
+  }
+}
+
 template <class Rhs>
 FragmentState toFragmentState(const double* s) {
   FragmentState f;
@@ -471,6 +654,11 @@ struct Integrator::Impl {
         nd[i] = (a[i] != 0.0) & flag ? 1.0 : 0.0;
       }
     }
+    // Uniform flow: the lanes that switched in this step are relocated together first (see
+    // relocateUniformLanes); attend() then sees them done and checks the events on the new step.
+    const bool together = Rhs::kPieces && C.uniform && !C.density_field && C.locate;
+    std::size_t n_reloc = 0;
+    std::uint32_t* reloc = b.reloc_.data();
     for (std::size_t i = 0; i < m; ++i) {
       if (need[i] == 0.0) continue;
       if constexpr (Rhs::kPieces) {
@@ -491,9 +679,25 @@ struct Integrator::Impl {
                              (C.has_plane && planeDistance(C, s) * b.side_[i] <= 0);
           if (!other) continue;
         }
+        if (together && b.switched_[i] != 0.0) {
+          reloc[n_reloc++] = static_cast<std::uint32_t>(i);
+          continue;
+        }
       }
       attend<Rhs>(C, b, i, y, y0, prm, np, b.piece0_.data(), b.switched_.data(), b.last_switch_.data(),
                   b.side_.data(), b.steps_ - 1, t, b.cell_.data(), b.status_.data(), b.events_.data());
+    }
+    if constexpr (Rhs::kPieces) {
+      if (n_reloc > 0) {
+        relocateUniformLanes<Rhs>(C, y0, y, prm, np, b.piece0_.data(), reloc, n_reloc, b.reloc_ws_.data());
+        for (std::size_t r = 0; r < n_reloc; ++r) {
+          const std::size_t i = reloc[r];
+          b.switched_[i] = 0.0;  // done: attend() only checks the events
+          b.last_switch_[i] = static_cast<double>(b.steps_ - 1);
+          attend<Rhs>(C, b, i, y, y0, prm, np, b.piece0_.data(), b.switched_.data(), b.last_switch_.data(),
+                      b.side_.data(), b.steps_ - 1, t, b.cell_.data(), b.status_.data(), b.events_.data());
+        }
+      }
     }
   }
 
