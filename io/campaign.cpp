@@ -149,11 +149,14 @@ CampaignSetup::CampaignSetup(const Case& c) : case_(c), tables_(std::make_unique
                      "release.velocity must have z = 0 (" + where(c) + ")");
   rho_ = c.density ? *c.density : kernel::isaAtmosphere(c.pressure_altitude, c.temperature).density;
   try {
-    flow_ = makeFlow(c);
+    flow_ = makeAirFlow(c);
   } catch (const InputError& e) {
-    const std::string msg = e.what();
-    if (msg.rfind("stop.impact_surfaces: ", 0) == 0) throw InputError(msg + " (" + where(c) + ")");
     rethrowFor("flowfield", c.flowfield.type == FlowfieldType::Mesh ? c.flowfield.mesh.file : std::string(), c, e);
+  }
+  try {
+    flow_ = withImpactSurfaces(c, std::move(flow_));
+  } catch (const InputError& e) {
+    throw InputError(std::string(e.what()) + " (" + where(c) + ")");  // the message names the key and file
   }
   try {
     if (c.aero.model == AeroModel::Table) tables_->table = readAeroTable(c.aero.table);

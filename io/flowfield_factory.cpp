@@ -37,12 +37,11 @@ void warnFastNodes(const mesh::UnstructuredMesh& m, double vinf, const Case& c) 
                c.loc.str().c_str());
 }
 
-std::unique_ptr<kernel::FlowField> makeAir(const Case& c);
-
 }  // namespace
 
-std::unique_ptr<kernel::FlowField> makeFlow(const Case& c) {
-  std::unique_ptr<kernel::FlowField> air = makeAir(c);
+std::unique_ptr<kernel::FlowField> makeFlow(const Case& c) { return withImpactSurfaces(c, makeAirFlow(c)); }
+
+std::unique_ptr<kernel::FlowField> withImpactSurfaces(const Case& c, std::unique_ptr<kernel::FlowField> air) {
   if (c.stop.impact_surfaces.empty()) return air;
   const std::string& file = c.stop.impact_surfaces;
   if (c.flowfield.type == FlowfieldType::Mesh)
@@ -65,9 +64,7 @@ std::unique_ptr<kernel::FlowField> makeFlow(const Case& c) {
                                                  std::make_shared<const mesh::SurfaceWalls>(std::move(s), name));
 }
 
-namespace {
-
-std::unique_ptr<kernel::FlowField> makeAir(const Case& c) {
+std::unique_ptr<kernel::FlowField> makeAirFlow(const Case& c) {
   const FlowfieldSpec& f = c.flowfield;
   switch (f.type) {
     case FlowfieldType::Uniform: return std::make_unique<kernel::UniformFlow>(f.velocity);
@@ -105,7 +102,5 @@ std::unique_ptr<kernel::FlowField> makeAir(const Case& c) {
   }
   throw InputError("flowfield.type: unknown");
 }
-
-}  // namespace
 
 }  // namespace icetraj::io

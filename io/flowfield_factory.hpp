@@ -7,7 +7,15 @@
 
 namespace icetraj::io {
 
-/// The case's flowfield, SI, airplane axes. Throws InputError for bad input.
+/// The case's flowfield, SI, airplane axes: makeAirFlow() with withImpactSurfaces().
+/// Throws InputError for bad input.
 std::unique_ptr<kernel::FlowField> makeFlow(const Case& c);
+
+/// The air of the case's flowfield section alone (uniform, analytic or mesh).
+std::unique_ptr<kernel::FlowField> makeAirFlow(const Case& c);
+
+/// `air` with stop.impact_surfaces as walls (air itself when the case names none). The messages
+/// of its InputErrors start with "stop.impact_surfaces: ".
+std::unique_ptr<kernel::FlowField> withImpactSurfaces(const Case& c, std::unique_ptr<kernel::FlowField> air);
 
 }  // namespace icetraj::io

@@ -61,7 +61,7 @@ ParticleBatch::ParticleBatch(Model model, std::size_t n) : model_(model), n_(n),
   switched_.assign(np_, 0.0);
   need_.assign(np_, 0.0);
   reloc_.assign(np_, 0);
-  reloc_ws_.assign((4 * std::size_t(col::kCount) + par::kCount + 12) * np_, 0.0);
+  reloc_ws_.assign(kRelocColumns * np_, 0.0);
   last_switch_.assign(np_, -10.0);
   side_.assign(np_, -1.0);
   flow_flag_.assign(np_, 0);

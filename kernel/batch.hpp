@@ -72,6 +72,8 @@ struct LaneEvent {
 class ParticleBatch {
  public:
   static constexpr std::size_t kLanes = 8;  // two AVX2 or one AVX-512 vector of doubles
+  /// Columns (of np lanes) of the integrator's switch-relocation workspace (integrator.cpp).
+  static constexpr std::size_t kRelocColumns = 4 * col::kCount + par::kCount + 12;
 
   ParticleBatch(Model model, std::size_t n);
 

@@ -54,37 +54,54 @@ double evalScalar(const Ctx& C, const double* s, const LaneParams& p, double loc
   return Rhs::eval(C.rhs, s, a.wx, a.wy, a.wz, rho, p, lock, k);
 }
 
-/// One scalar RK4 step of size h with the aerodynamic piece held at lock.
-template <class Rhs>
-void rk4Scalar(const Ctx& C, const double* s0, double h, const LaneParams& p, double lock, double* out,
-               std::int32_t* cell) {
-  constexpr int D = Rhs::kDim;
+/// One classical RK4 step of size h from s0; f(s, k) writes the derivative k at s.
+template <int D, class F>
+ICETRAJ_INLINE void rk4Step(F&& f, const double* s0, double h, double* out) {
   double k[D], s[D], acc[D];
-  evalScalar<Rhs>(C, s0, p, lock, k, cell);
+  f(s0, k);
+#pragma GCC unroll 16
   for (int c = 0; c < D; ++c) {
     acc[c] = s0[c] + h / 6 * k[c];
     s[c] = s0[c] + h / 2 * k[c];
   }
-  evalScalar<Rhs>(C, s, p, lock, k, cell);
+  f(s, k);
+#pragma GCC unroll 16
   for (int c = 0; c < D; ++c) {
     acc[c] += h / 3 * k[c];
     s[c] = s0[c] + h / 2 * k[c];
   }
-  evalScalar<Rhs>(C, s, p, lock, k, cell);
+  f(s, k);
+#pragma GCC unroll 16
   for (int c = 0; c < D; ++c) {
     acc[c] += h / 3 * k[c];
     s[c] = s0[c] + h * k[c];
   }
-  evalScalar<Rhs>(C, s, p, lock, k, cell);
+  f(s, k);
+#pragma GCC unroll 16
   for (int c = 0; c < D; ++c) out[c] = acc[c] + h / 6 * k[c];
+}
+
+/// One scalar RK4 step of size h with the aerodynamic piece held at lock.
+template <class Rhs>
+void rk4Scalar(const Ctx& C, const double* s0, double h, const LaneParams& p, double lock, double* out,
+               std::int32_t* cell) {
+  rk4Step<Rhs::kDim>([&](const double* s, double* k) { evalScalar<Rhs>(C, s, p, lock, k, cell); }, s0, h, out);
+}
+
+/// The cubic Hermite basis at theta in [0, 1]: y(th) = h00 y0 + h10 h y0' + h01 y1 + h11 h y1'.
+struct HermiteBasis {
+  double h00, h10, h01, h11;
+};
+ICETRAJ_INLINE HermiteBasis hermiteBasis(double th) {
+  const double t2 = th * th, t3 = t2 * th;
+  return {2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + th, -2 * t3 + 3 * t2, t3 - t2};
 }
 
 /// Cubic Hermite interpolant of a state over a step of size h, at theta in [0, 1].
 template <int D>
 void hermite(const double* y0, const double* f0, const double* y1, const double* f1, double h, double th, double* out) {
-  const double t2 = th * th, t3 = t2 * th;
-  const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + th, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
-  for (int c = 0; c < D; ++c) out[c] = h00 * y0[c] + h10 * h * f0[c] + h01 * y1[c] + h11 * h * f1[c];
+  const HermiteBasis w = hermiteBasis(th);
+  for (int c = 0; c < D; ++c) out[c] = w.h00 * y0[c] + w.h10 * h * f0[c] + w.h01 * y1[c] + w.h11 * h * f1[c];
 }
 
 /// Root of g on [0, 1] with g(0) <= 0 < g(1), by the Illinois variant of regula falsi.
@@ -168,94 +185,68 @@ void relocateSwitch(const Ctx& C, const double* y0, const double* y1locked, doub
 // bracket, iteration count and switch count; a finished lane is held by selects), so a lane's
 // result does not depend on which lanes it is relocated with.
 
-/// Columns of the compact relocation workspace, each `stride` long (stride: lanes, padded).
-struct RelocColumns {
-  double *ya, *yb, *f0, *f1, *prm;  // D, D, D, D, par::kCount columns
-  double *piece, *rem, *live, *g0, *g1, *a, *b, *fa, *fb, *side, *run, *rho;
-  static constexpr int kScalars = 12;
-};
-
-inline std::size_t relocWorkspaceSize(int D, std::size_t np) {
-  return (4 * std::size_t(D) + par::kCount + RelocColumns::kScalars) * np;
-}
-
+/// RK4 in uniform flow, for the compact relocation loops.
 template <class Rhs>
 ICETRAJ_INLINE void rk4Uniform(const RhsContext& rc, double wx, double wy, double wz, const double* s0, double h,
                                const LaneParams& p, double rho, double lock, double* out) {
-  constexpr int D = Rhs::kDim;
-  double k[D], s[D], acc[D];
-  Rhs::eval(rc, s0, wx, wy, wz, rho, p, lock, k);
+  rk4Step<Rhs::kDim>([&](const double* s, double* k) ICETRAJ_LAMBDA_INLINE { Rhs::eval(rc, s, wx, wy, wz, rho, p, lock, k); }, s0, h, out);
+}
+
+/// Lane l of the D columns x (column stride R) into s.
+template <int D>
+ICETRAJ_INLINE void loadColumns(const double* x, std::size_t R, std::size_t l, double* s) {
 #pragma GCC unroll 16
-  for (int c = 0; c < D; ++c) {
-    acc[c] = s0[c] + h / 6 * k[c];
-    s[c] = s0[c] + h / 2 * k[c];
-  }
-  Rhs::eval(rc, s, wx, wy, wz, rho, p, lock, k);
-#pragma GCC unroll 16
-  for (int c = 0; c < D; ++c) {
-    acc[c] += h / 3 * k[c];
-    s[c] = s0[c] + h / 2 * k[c];
-  }
-  Rhs::eval(rc, s, wx, wy, wz, rho, p, lock, k);
-#pragma GCC unroll 16
-  for (int c = 0; c < D; ++c) {
-    acc[c] += h / 3 * k[c];
-    s[c] = s0[c] + h * k[c];
-  }
-  Rhs::eval(rc, s, wx, wy, wz, rho, p, lock, k);
-#pragma GCC unroll 16
-  for (int c = 0; c < D; ++c) out[c] = acc[c] + h / 6 * k[c];
+  for (int c = 0; c < D; ++c) s[c] = x[std::size_t(c) * R + l];
 }
 
 /// Relocates the switches of lanes[0, count) (uniform flow): y0 the step's start, y the locked
-/// step's end, replaced by the relocated end. ws: relocWorkspaceSize(D, np) doubles.
+/// step's end, replaced by the relocated end. ws: ParticleBatch::kRelocColumns * np doubles.
 template <class Rhs>
 void relocateUniformLanes(const Ctx& C, const double* y0, double* y, const double* prm, std::size_t np,
                           const double* piece0, const std::uint32_t* lanes, std::size_t count, double* ws) {
   constexpr int D = Rhs::kDim;
   const std::size_t R = (count + ParticleBatch::kLanes - 1) / ParticleBatch::kLanes * ParticleBatch::kLanes;
-  RelocColumns k;
+  // The workspace's columns, each R long: 4 D state and derivative columns, the parameters and
+  // 12 per-lane scalars.
+  static_assert(4 * D + par::kCount + 12 <= ParticleBatch::kRelocColumns, "ParticleBatch::reloc_ws_ is too small");
   double* w = ws;
   auto take = [&](std::size_t n) {
     double* p = w;
     w += n * R;
     return p;
   };
-  k.ya = take(D), k.yb = take(D), k.f0 = take(D), k.f1 = take(D), k.prm = take(par::kCount);
-  k.piece = take(1), k.rem = take(1), k.live = take(1), k.g0 = take(1), k.g1 = take(1), k.a = take(1), k.b = take(1);
-  k.fa = take(1), k.fb = take(1), k.side = take(1), k.run = take(1), k.rho = take(1);
+  double* __restrict ya = take(D);
+  double* __restrict yb = take(D);
+  double* __restrict f0 = take(D);
+  double* __restrict f1 = take(D);
+  double* __restrict pr = take(par::kCount);
+  double* __restrict piece = take(1);
+  double* __restrict rem = take(1);
+  double* __restrict live = take(1);
+  double* __restrict g0 = take(1);
+  double* __restrict g1 = take(1);
+  double* __restrict A = take(1);
+  double* __restrict B = take(1);
+  double* __restrict FA = take(1);
+  double* __restrict FB = take(1);
+  double* __restrict side = take(1);
+  double* __restrict run = take(1);
+  double* __restrict rho = take(1);
   for (std::size_t l = 0; l < R; ++l) {  // padding lanes repeat the last lane
     const std::size_t i = lanes[l < count ? l : count - 1];
     for (int c = 0; c < D; ++c) {
-      k.ya[std::size_t(c) * R + l] = y0[std::size_t(c) * np + i];
-      k.yb[std::size_t(c) * R + l] = y[std::size_t(c) * np + i];
+      ya[std::size_t(c) * R + l] = y0[std::size_t(c) * np + i];
+      yb[std::size_t(c) * R + l] = y[std::size_t(c) * np + i];
     }
-    for (int q = 0; q < par::kCount; ++q) k.prm[std::size_t(q) * R + l] = prm[std::size_t(q) * np + i];
+    for (int q = 0; q < par::kCount; ++q) pr[std::size_t(q) * R + l] = prm[std::size_t(q) * np + i];
     const double lr = prm[std::size_t(par::kAirDensity) * np + i];
-    k.rho[l] = lr > 0.0 ? lr : C.rho;
-    k.piece[l] = piece0[i];
-    k.rem[l] = C.h;
-    k.live[l] = 1.0;
+    rho[l] = lr > 0.0 ? lr : C.rho;
+    piece[l] = piece0[i];
+    rem[l] = C.h;
+    live[l] = 1.0;
   }
   const RhsContext rc = C.rhs;
   const double wx = C.w[0], wy = C.w[1], wz = C.w[2];
-  double* __restrict ya = k.ya;
-  double* __restrict yb = k.yb;
-  double* __restrict f0 = k.f0;
-  double* __restrict f1 = k.f1;
-  const double* __restrict pr = k.prm;
-  double* __restrict piece = k.piece;
-  double* __restrict rem = k.rem;
-  double* __restrict live = k.live;
-  double* __restrict g0 = k.g0;
-  double* __restrict g1 = k.g1;
-  double* __restrict A = k.a;
-  double* __restrict B = k.b;
-  double* __restrict FA = k.fa;
-  double* __restrict FB = k.fb;
-  double* __restrict side = k.side;
-  double* __restrict run = k.run;
-  const double* __restrict rho = k.rho;
   auto any = [&](const double* m) {
     for (std::size_t l = 0; l < R; ++l)
       if (m[l] != 0.0) return true;
@@ -265,8 +256,8 @@ void relocateUniformLanes(const Ctx& C, const double* y0, double* y, const doubl
 #pragma GCC ivdep
     for (std::size_t l = 0; l < R; ++l) {
       double sa[D], sb[D];
-#pragma GCC unroll 16
-      for (int c = 0; c < D; ++c) sa[c] = ya[std::size_t(c) * R + l], sb[c] = yb[std::size_t(c) * R + l];
+      loadColumns<D>(ya, R, l, sa);
+      loadColumns<D>(yb, R, l, sb);
       const double e0 = Rhs::exitValue(sa, wx, wy, wz, piece[l]);
       const double e1 = Rhs::exitValue(sb, wx, wy, wz, piece[l]);
       g0[l] = e0;
@@ -278,8 +269,8 @@ void relocateUniformLanes(const Ctx& C, const double* y0, double* y, const doubl
 #pragma GCC ivdep
     for (std::size_t l = 0; l < R; ++l) {
       double sa[D], sb[D], ka[D], kb[D];
-#pragma GCC unroll 16
-      for (int c = 0; c < D; ++c) sa[c] = ya[std::size_t(c) * R + l], sb[c] = yb[std::size_t(c) * R + l];
+      loadColumns<D>(ya, R, l, sa);
+      loadColumns<D>(yb, R, l, sb);
       const LaneParams p = detail::loadParams(pr, R, l);
       Rhs::eval(rc, sa, wx, wy, wz, rho[l], p, piece[l], ka);
       Rhs::eval(rc, sb, wx, wy, wz, rho[l], p, piece[l], kb);
@@ -295,13 +286,13 @@ void relocateUniformLanes(const Ctx& C, const double* y0, double* y, const doubl
         const bool r = (run[l] != 0.0) & (b - a > 1e-13);
         const double c0 = (fa * b - fb * a) / (fa - fb);
         const double c = (c0 > a) & (c0 < b) ? c0 : 0.5 * (a + b);
-        const double t2 = c * c, t3 = t2 * c, h = rem[l];
-        const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + c, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
+        const double h = rem[l];
+        const HermiteBasis hb = hermiteBasis(c);  // hermite(), on the columns
         double yt[D];
 #pragma GCC unroll 16
         for (int q = 0; q < D; ++q) {
           const std::size_t j = std::size_t(q) * R + l;
-          yt[q] = h00 * ya[j] + h10 * h * f0[j] + h01 * yb[j] + h11 * h * f1[j];
+          yt[q] = hb.h00 * ya[j] + hb.h10 * h * f0[j] + hb.h01 * yb[j] + hb.h11 * h * f1[j];
         }
         const double fc = Rhs::exitValue(yt, wx, wy, wz, piece[l]);
         const bool pos = fc > 0;
@@ -317,8 +308,8 @@ void relocateUniformLanes(const Ctx& C, const double* y0, double* y, const doubl
 #pragma GCC ivdep
     for (std::size_t l = 0; l < R; ++l) {
       double sa[D], sb[D], mid[D], end[D];
-#pragma GCC unroll 16
-      for (int c = 0; c < D; ++c) sa[c] = ya[std::size_t(c) * R + l], sb[c] = yb[std::size_t(c) * R + l];
+      loadColumns<D>(ya, R, l, sa);
+      loadColumns<D>(yb, R, l, sb);
       const LaneParams p = detail::loadParams(pr, R, l);
       const double th = B[l];  // the first point past the switch, as illinois() returns
       const double next = Rhs::pieceAt(sb, wx, wy, wz);
@@ -366,8 +357,8 @@ template <class Rhs>
 FragmentState stateAt(const double* y0, const double* y1, double h, double th) {
   constexpr int D = Rhs::kDim;
   double s[D];
-  const double t2 = th * th, t3 = t2 * th;
-  const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + th, h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
+  const double t2 = th * th;
+  const auto [h00, h10, h01, h11] = hermiteBasis(th);
   const double d00 = 6 * t2 - 6 * th, d10 = 3 * t2 - 4 * th + 1, d01 = -6 * t2 + 6 * th, d11 = 3 * t2 - 2 * th;
   for (int k = 0; k < 3; ++k) {
     const double p0 = y0[col::kX + k], p1 = y1[col::kX + k], v0 = y0[col::kU + k], v1 = y1[col::kU + k];
@@ -648,10 +639,10 @@ struct Integrator::Impl {
         for (int c = 0; c < D; ++c) sum += y[std::size_t(c) * np + i];
         const double dist = nx * (y[std::size_t(col::kX) * np + i] - px) + ny * (y[std::size_t(col::kY) * np + i] - py) +
                             nz * (y[std::size_t(col::kZ) * np + i] - pz);
-        // Bitwise, not short-circuit: branches would keep the loop scalar.
-        const bool flag = (tt[i] >= t_end) | (sw[i] != 0.0) | (sf[i] != kFlowOk) | !(sum - sum == 0.0) |
-                          (plane & (dist * sd[i] <= 0.0));
-        nd[i] = (a[i] != 0.0) & flag ? 1.0 : 0.0;
+        // Bitwise, not short-circuit: branches would keep the loop scalar. need: 2 for an event
+        // to check (time, flow flag, non-finite, plane), 1 for a switch only, 0 for nothing.
+        const bool event = (tt[i] >= t_end) | (sf[i] != kFlowOk) | !(sum - sum == 0.0) | (plane & (dist * sd[i] <= 0.0));
+        nd[i] = a[i] == 0.0 ? 0.0 : event ? 2.0 : sw[i] != 0.0 ? 1.0 : 0.0;
       }
     }
     // Uniform flow: the lanes that switched in this step are relocated together first (see
@@ -670,14 +661,7 @@ struct Integrator::Impl {
             (!C.locate || b.last_switch_[i] >= static_cast<double>(b.steps_ - 1 - kChatterSteps))) {
           b.switched_[i] = 0.0;
           b.last_switch_[i] = static_cast<double>(b.steps_ - 1);
-          // Still needs attention only for another reason (time, flow flag, non-finite, plane).
-          double sum = 0;
-          for (int c = 0; c < D; ++c) sum += y[std::size_t(c) * np + i];
-          double s[D];
-          loadLane<Rhs>(y, np, i, s);
-          const bool other = t[i] >= C.t_max - 1e-9 * C.h || b.stage_flag_[i] != kFlowOk || !std::isfinite(sum) ||
-                             (C.has_plane && planeDistance(C, s) * b.side_[i] <= 0);
-          if (!other) continue;
+          if (need[i] < 2.0) continue;  // nothing else to check
         }
         if (together && b.switched_[i] != 0.0) {
           reloc[n_reloc++] = static_cast<std::uint32_t>(i);

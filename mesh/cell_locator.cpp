@@ -10,6 +10,7 @@
 
 #include "kernel/error.hpp"
 #include "mesh/detail/cell_test.hpp"
+#include "mesh/detail/float_round.hpp"
 #include "mesh/detail/packed_test.hpp"
 
 namespace icetraj::mesh {
@@ -55,16 +56,8 @@ bool onEmbreeMemory(void* user, ssize_t bytes, bool /*post*/) {
   return true;
 }
 
-float roundDown(double v) {
-  float f = static_cast<float>(v);
-  if (static_cast<double>(f) > v) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
-  return f;
-}
-float roundUp(double v) {
-  float f = static_cast<float>(v);
-  if (static_cast<double>(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
-  return f;
-}
+using detail::roundDown;
+using detail::roundUp;
 
 // ---- callbacks -----------------------------------------------------------------------------------
 

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "kernel/error.hpp"
+#include "mesh/detail/float_round.hpp"
 
 namespace icetraj::mesh {
 
@@ -53,16 +54,6 @@ bool crosses(const kernel::Vec3& a, const kernel::Vec3& b, const kernel::Vec3& c
   return t > 0;
 }
 
-float down(double v) {
-  float f = static_cast<float>(v);
-  if (static_cast<double>(f) > v) f = std::nextafter(f, -std::numeric_limits<float>::infinity());
-  return f;
-}
-float up(double v) {
-  float f = static_cast<float>(v);
-  if (static_cast<double>(f) < v) f = std::nextafter(f, std::numeric_limits<float>::infinity());
-  return f;
-}
 
 }  // namespace
 
@@ -89,8 +80,8 @@ void triangleBounds(const RTCBoundsFunctionArguments* args) {
     hi[a] = std::max({I->s.vertices[t[0]][a], I->s.vertices[t[1]][a], I->s.vertices[t[2]][a]}) + I->pad;
   }
   RTCBounds* b = args->bounds_o;
-  b->lower_x = down(lo[0]), b->lower_y = down(lo[1]), b->lower_z = down(lo[2]);
-  b->upper_x = up(hi[0]), b->upper_y = up(hi[1]), b->upper_z = up(hi[2]);
+  b->lower_x = detail::roundDown(lo[0]), b->lower_y = detail::roundDown(lo[1]), b->lower_z = detail::roundDown(lo[2]);
+  b->upper_x = detail::roundUp(hi[0]), b->upper_y = detail::roundUp(hi[1]), b->upper_z = detail::roundUp(hi[2]);
 }
 
 void countCrossing(const RTCOccludedFunctionNArguments* args) {
