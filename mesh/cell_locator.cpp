@@ -237,13 +237,20 @@ Location CellLocator::testCell(std::int32_t c, const Vec3& p) const {
 }
 
 Location CellLocator::walk(const Vec3& p, std::int32_t start, int max_hops) const {
+  return walkFrom(p, start, max_hops, nullptr);
+}
+
+Location CellLocator::walkFrom(const Vec3& p, std::int32_t start, int max_hops, const detail::CellTest* first) const {
   const UnstructuredMesh& m = *impl_->mesh;
   const double q[3] = {p[0], p[1], m.dimension() == 2 ? 0.0 : p[2]};
   Location L;
   std::int32_t c = start, prev = -1;
   CellTest t;
   for (int hop = 0;; ++hop) {
-    detail::testCell(m, c, q, t);
+    if (hop == 0 && first)
+      t = *first;  // the packed test's verdict on the start cell
+    else
+      detail::testCell(m, c, q, t);
     L.hops = hop;
     if (t.outcome == CellOutcome::Inside) {
       fillInside(L, c, t);
@@ -321,7 +328,7 @@ Location CellLocator::findBvh(const Vec3& p, BvhQuery query) const {
 Location CellLocator::findBruteForce(const Vec3& p) const {
   const UnstructuredMesh& m = *impl_->mesh;
   const double q[3] = {p[0], p[1], m.dimension() == 2 ? 0.0 : p[2]};
-  const double* xs[3] = {m.x(), m.y(), m.z()};
+  const double* xyz = m.xyz();
   const int dim = m.dimension();
   Location L;
   std::int32_t failed = -1;
@@ -331,8 +338,11 @@ Location CellLocator::findBruteForce(const Vec3& p) const {
     const int n = m.cellNodeCount(c);
     double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
     for (int a = 0; a < dim; ++a) {
-      lo[a] = hi[a] = xs[a][nd[0]];
-      for (int k = 1; k < n; ++k) lo[a] = std::min(lo[a], xs[a][nd[k]]), hi[a] = std::max(hi[a], xs[a][nd[k]]);
+      lo[a] = hi[a] = xyz[3 * std::ptrdiff_t(nd[0]) + a];
+      for (int k = 1; k < n; ++k) {
+        const double v = xyz[3 * std::ptrdiff_t(nd[k]) + a];
+        lo[a] = std::min(lo[a], v), hi[a] = std::max(hi[a], v);
+      }
     }
     const double pad = 2 * detail::kBoxPad * std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
     bool out = false;
@@ -373,13 +383,16 @@ std::int32_t CellLocator::nearestCell(const Vec3& p) const {
 
 namespace {
 
-/// The packed hint test for the types that have one (0: hexahedron, 1: wedge, 2: pyramid), -1 else.
+/// The packed hint test for the 3D types (0: hexahedron, 1: wedge, 2: pyramid, 3: tetrahedron), -1
+/// for 2D meshes and no hint.
+constexpr int kPackedKinds = 4;
 int packedKind(const UnstructuredMesh& m, std::int32_t h) {
   if (h < 0 || h >= m.cellCount() || m.dimension() != 3) return -1;
   switch (m.cellType(h)) {
     case CellType::Hexahedron: return 0;
     case CellType::Wedge: return 1;
     case CellType::Pyramid: return 2;
+    case CellType::Tetra: return 3;
     default: return -1;
   }
 }
@@ -389,7 +402,8 @@ void testPackedKind(int kind, const UnstructuredMesh& m, const std::int32_t* cel
   switch (kind) {
     case 0: detail::testPacked<CellType::Hexahedron>(m, cells, p, lanes, r); break;
     case 1: detail::testPacked<CellType::Wedge>(m, cells, p, lanes, r); break;
-    default: detail::testPacked<CellType::Pyramid>(m, cells, p, lanes, r); break;
+    case 2: detail::testPacked<CellType::Pyramid>(m, cells, p, lanes, r); break;
+    default: detail::testPacked<CellType::Tetra>(m, cells, p, lanes, r); break;
   }
 }
 
@@ -408,16 +422,17 @@ Location CellLocator::find(const Vec3& p, std::int32_t hint) const {
       fillInside(L, hint, r[0]);
       return L;
     }
+    return findFrom(p, hint, r[0].face >= 0 ? &r[0] : nullptr);
   }
-  return findFrom(p, hint);
+  return findFrom(p, hint, nullptr);
 }
 
-Location CellLocator::findFrom(const Vec3& p, std::int32_t hint) const {
+Location CellLocator::findFrom(const Vec3& p, std::int32_t hint, const detail::CellTest* hint_test) const {
   const Impl& I = *impl_;
   const bool has_hint = hint >= 0 && hint < I.mesh->cellCount();
   Location w;
   if (has_hint) {
-    w = walk(p, hint, I.opt.max_hops);
+    w = walkFrom(p, hint, I.opt.max_hops, hint_test);
     if (w.status == LocateStatus::Inside) return w;
   }
   Location b = findBvh(p, I.opt.query);
@@ -453,11 +468,11 @@ void CellLocator::findBatch(std::size_t n, const double* x, const double* y, con
   constexpr std::size_t kChunk = 64;
   for (std::size_t i0 = 0; i0 < n; i0 += kChunk) {
     const std::size_t i1 = std::min(n, i0 + kChunk);
-    // Lanes whose hint cell is a hexahedron, wedge or pyramid are tested kPack at a time; the
-    // rest (no hint, simplices, 2D) and every lane the packed test does not find inside take the
-    // path of find(), lane by lane.
-    std::uint32_t bucket[3][kChunk];
-    int count[3] = {0, 0, 0};
+    // Lanes whose hint cell is 3D are tested kPack at a time, by type; the rest (no hint, 2D) and
+    // every lane the packed test does not find inside take the path of find(), lane by lane (the
+    // walk then starts from the packed verdict on the hint cell where it has one).
+    std::uint32_t bucket[kPackedKinds][kChunk];
+    int count[kPackedKinds] = {};
     for (std::size_t i = i0; i < i1; ++i) {
       if (active && !active[i]) continue;
       const std::int32_t h = hint ? hint[i] : -1;
@@ -465,9 +480,9 @@ void CellLocator::findBatch(std::size_t n, const double* x, const double* y, con
       if (kind >= 0)
         bucket[kind][count[kind]++] = static_cast<std::uint32_t>(i);
       else
-        out[i] = findFrom({x[i], y[i], z[i]}, h);
+        out[i] = findFrom({x[i], y[i], z[i]}, h, nullptr);
     }
-    for (int kind = 0; kind < 3; ++kind)
+    for (int kind = 0; kind < kPackedKinds; ++kind)
       for (int k0 = 0; k0 < count[kind]; k0 += detail::kPack) {
         const int lanes = std::min(detail::kPack, count[kind] - k0);
         std::int32_t cells[detail::kPack];
@@ -487,7 +502,7 @@ void CellLocator::findBatch(std::size_t n, const double* x, const double* y, con
             L.used_bvh = false;
             fillInside(L, cells[l], r[l]);
           } else {
-            out[i] = findFrom({p[l][0], p[l][1], p[l][2]}, cells[l]);
+            out[i] = findFrom({p[l][0], p[l][1], p[l][2]}, cells[l], r[l].face >= 0 ? &r[l] : nullptr);
           }
         }
       }

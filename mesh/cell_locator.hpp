@@ -11,6 +11,10 @@
 
 namespace icetraj::mesh {
 
+namespace detail {
+struct CellTest;
+}
+
 enum class LocateStatus : std::uint8_t {
   Inside = 0,   // cell holds the point; xi and weights are set
   Outside = 1,  // the point is in no cell
@@ -94,7 +98,10 @@ class CellLocator {
   std::size_t bvhBytes() const;
 
  private:
-  Location findFrom(const Vec3& p, std::int32_t hint) const;  // find() after the packed hint test
+  // find() after the packed hint test; hint_test: its verdict on the hint cell (outside, exit face
+  // known), or null to test the hint cell again
+  Location findFrom(const Vec3& p, std::int32_t hint, const detail::CellTest* hint_test) const;
+  Location walkFrom(const Vec3& p, std::int32_t start, int max_hops, const detail::CellTest* first) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

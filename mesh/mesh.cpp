@@ -217,7 +217,7 @@ int UnstructuredMesh::findBoundary(const std::string& name) const {
 
 std::size_t UnstructuredMesh::memoryBytes() const {
   std::size_t b = 0;
-  for (const auto* v : {&x_, &y_, &z_, &u_, &v_, &w_, &rho_}) b += v->capacity() * sizeof(double);
+  for (const auto* v : {&x_, &y_, &z_, &u_, &v_, &w_, &rho_, &xyz_}) b += v->capacity() * sizeof(double);
   b += type_.capacity() * sizeof(CellType);
   b += (offset_.capacity() + conn_.capacity() + nbr_.capacity()) * sizeof(std::int32_t);
   b += file_cell_id_.capacity() * sizeof(std::int64_t);
@@ -767,6 +767,12 @@ UnstructuredMesh buildMesh(const RawMesh& raw, const MeshOptions& opt) {
       }
       m.boundary_wall_[std::size_t(b)] = wall ? 1 : 0;
     }
+  }
+  m.xyz_.resize(3 * m.x_.size());
+  for (std::size_t n = 0; n < m.x_.size(); ++n) {
+    m.xyz_[3 * n] = m.x_[n];
+    m.xyz_[3 * n + 1] = m.y_[n];
+    m.xyz_[3 * n + 2] = m.z_[n];
   }
   return m;
 }

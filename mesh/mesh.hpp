@@ -87,6 +87,9 @@ class UnstructuredMesh {
   const double* w() const { return w_.data(); }
   bool hasDensity() const { return !rho_.empty(); }
   const double* rho() const { return rho_.empty() ? nullptr : rho_.data(); }  // kg/m^3
+  /// The coordinates again, interleaved (x, y, z of node n at 3 n): what point location reads, so
+  /// that a cell's nodes cost one cache line each instead of three on a large mesh.
+  const double* xyz() const { return xyz_.data(); }
   Vec3 node(std::int32_t n) const { return {x_[n], y_[n], z_[n]}; }
   Vec3 nodeVelocity(std::int32_t n) const { return {u_[n], v_[n], w_[n]}; }
 
@@ -133,6 +136,7 @@ class UnstructuredMesh {
   std::string source_;
   int dim_ = 3;
   std::vector<double> x_, y_, z_, u_, v_, w_, rho_;
+  std::vector<double> xyz_;  // x_, y_, z_ interleaved
   std::vector<CellType> type_;
   std::vector<std::int32_t> offset_{0}, conn_;
   std::vector<std::int64_t> file_cell_id_;

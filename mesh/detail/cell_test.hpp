@@ -127,9 +127,11 @@ inline bool outsideHull(const double (*X)[3], const double* p) {
   }
 }
 
-/// The point-in-cell test for a cell of type T with nodes X.
+/// The point-in-cell test for a cell of type T with nodes X. need_face = false: the caller wants
+/// only the outcome (a BVH candidate), so a point the converged inverse map puts outside is not
+/// given the walk's exit face (face is then the violated parametric face).
 template <CellType T>
-inline void testCellNodes(const double (*X)[3], const double* p, CellTest& r) {
+inline void testCellNodes(const double (*X)[3], const double* p, CellTest& r, bool need_face = true) {
   using E = elements::Element<T>;
   constexpr int n = E::kNodes;
   if constexpr (T == CellType::Tetra || T == CellType::Triangle) {
@@ -174,7 +176,7 @@ inline void testCellNodes(const double (*X)[3], const double* p, CellTest& r) {
     r.outcome = CellOutcome::Outside;
     r.face = -1;
     elements::InverseStatus st = inverse(kFarStep);
-    if (r.outcome == CellOutcome::Inside) return;
+    if (r.outcome == CellOutcome::Inside || (!need_face && st == elements::InverseStatus::Converged)) return;
     // 2. Outside (or no convergence): a point beyond a face's plane by more than the face's warp
     //    steps across it. Neighbours see the same plane with the opposite normal, so they agree.
     bool clearly;
@@ -199,14 +201,13 @@ template <CellType T>
 inline void testCellT(const UnstructuredMesh& m, std::int32_t c, const double* p, CellTest& r, bool prefilter) {
   constexpr int n = elements::Element<T>::kNodes;
   const std::int32_t* nd = m.cellNodes(c);
-  const double* x = m.x();
-  const double* y = m.y();
-  const double* z = m.z();
+  const double* xyz = m.xyz();
   double X[n][3];
   for (int k = 0; k < n; ++k) {
-    X[k][0] = x[nd[k]];
-    X[k][1] = y[nd[k]];
-    X[k][2] = z[nd[k]];
+    const double* q = xyz + 3 * std::ptrdiff_t(nd[k]);
+    X[k][0] = q[0];
+    X[k][1] = q[1];
+    X[k][2] = q[2];
   }
   if constexpr (T != CellType::Tetra && T != CellType::Triangle) {
     if (prefilter && outsideHull<T>(X, p)) {
@@ -215,11 +216,12 @@ inline void testCellT(const UnstructuredMesh& m, std::int32_t c, const double* p
       return;
     }
   }
-  testCellNodes<T>(X, p, r);
+  testCellNodes<T>(X, p, r, /*need_face=*/!prefilter);
 }
 
-/// Point-in-cell test of cell c (p: x, y, z; 2D meshes ignore z). prefilter: reject points
-/// outside the nodes' hull first (for candidates that rarely hold p; the exit face is then -1).
+/// Point-in-cell test of cell c (p: x, y, z; 2D meshes ignore z). prefilter: for candidates that
+/// rarely hold p and whose exit face nobody needs (the BVH's): reject points outside the nodes'
+/// hull first (face -1), and skip choosing the walk's exit face for the others outside.
 inline void testCell(const UnstructuredMesh& m, std::int32_t c, const double* p, CellTest& r, bool prefilter = false) {
   switch (m.cellType(c)) {
     case CellType::Tetra: testCellT<CellType::Tetra>(m, c, p, r, prefilter); return;

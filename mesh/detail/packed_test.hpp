@@ -189,34 +189,94 @@ inline void newtonPacked(const PackedMap<T>& M, const double (*pl)[kPack], const
   }
 }
 
-/// Inside test of kPack (cell, point) lanes of one 3D type: sets r[l] for the lanes found inside
-/// (outcome Inside) and leaves the others' outcome Outside, to be decided by the scalar test.
+/// Barycentric coordinates of kPack tetrahedra at once: elements::tetBarycentric lane-wise (same
+/// formulas). ok[l] is false for a degenerate lane.
+inline void tetBarycentricPacked(const double (*X)[3][kPack], const double (*pl)[kPack], double (*xi)[kPack],
+                                 bool* ok) {
+  for (int l = 0; l < kPack; ++l) {
+    double e1[3], e2[3], e3[3], d[3];
+    for (int i = 0; i < 3; ++i) {
+      e1[i] = X[1][i][l] - X[0][i][l];
+      e2[i] = X[2][i][l] - X[0][i][l];
+      e3[i] = X[3][i][l] - X[0][i][l];
+      d[i] = pl[i][l];
+    }
+    const double c23[3] = {e2[1] * e3[2] - e2[2] * e3[1], e2[2] * e3[0] - e2[0] * e3[2], e2[0] * e3[1] - e2[1] * e3[0]};
+    const double c12[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    const double cd3[3] = {d[1] * e3[2] - d[2] * e3[1], d[2] * e3[0] - d[0] * e3[2], d[0] * e3[1] - d[1] * e3[0]};
+    const double det = e1[0] * c23[0] + e1[1] * c23[1] + e1[2] * c23[2];
+    ok[l] = std::fabs(det) > 0;
+    const double inv = 1.0 / det;
+    xi[0][l] = (d[0] * c23[0] + d[1] * c23[1] + d[2] * c23[2]) * inv;
+    xi[1][l] = (e1[0] * cd3[0] + e1[1] * cd3[1] + e1[2] * cd3[2]) * inv;
+    xi[2][l] = (d[0] * c12[0] + d[1] * c12[1] + d[2] * c12[2]) * inv;
+  }
+}
+
+/**
+ * Inside test of kPack (cell, point) lanes of one 3D type. A lane found inside gets outcome
+ * Inside with xi and the weights. A lane found outside with the verdict the scalar test
+ * (testCellNodes) would reach from the same inverse map gets outcome Outside and the exit face
+ * (face >= 0), so the walk goes on from the neighbour without testing this cell again. Every
+ * other lane (inverse map far, singular or not converged, a degenerate tetrahedron) gets Outside
+ * with face -1: undecided, the scalar test decides it.
+ */
 template <CellType T>
 inline void testPacked(const UnstructuredMesh& m, const std::int32_t* cells, const double (*p)[3], int lanes,
                        CellTest* r) {
   using E = elements::Element<T>;
   constexpr int n = E::kNodes;
-  PackedMap<T> M;
-  double pl[3][kPack];
-  const double* xs[3] = {m.x(), m.y(), m.z()};
-  for (int l = 0; l < kPack; ++l) {
-    const int src = l < lanes ? l : 0;  // pad with copies of lane 0
-    const std::int32_t* nd = m.cellNodes(cells[src]);
-    double X[n][3];
-    for (int k = 0; k < n; ++k)
-      for (int a = 0; a < 3; ++a) X[k][a] = xs[a][nd[k]];
-    M.set(l, X);
-    for (int a = 0; a < 3; ++a) pl[a][l] = p[src][a] - X[0][a];
-  }
-  double xi[3][kPack];
+  const double* xyz = m.xyz();
+  double pl[3][kPack], xi[3][kPack];
   elements::InverseStatus st[kPack];
-  newtonPacked<T>(M, pl, elements::detail::kCentreOf<T>, xi, st);
+  double size[kPack];
+  if constexpr (T == CellType::Tetra) {
+    double X[4][3][kPack];
+    for (int l = 0; l < kPack; ++l) {
+      const int src = l < lanes ? l : 0;  // pad with copies of lane 0
+      const std::int32_t* nd = m.cellNodes(cells[src]);
+      for (int k = 0; k < 4; ++k)
+        for (int a = 0; a < 3; ++a) X[k][a][l] = xyz[3 * std::ptrdiff_t(nd[k]) + a];
+      for (int a = 0; a < 3; ++a) pl[a][l] = p[src][a] - X[0][a][l];
+    }
+    bool ok[kPack];
+    tetBarycentricPacked(X, pl, xi, ok);
+    for (int l = 0; l < kPack; ++l) st[l] = ok[l] ? elements::InverseStatus::Converged : elements::InverseStatus::Singular;
+  } else {
+    PackedMap<T> M;
+    for (int l = 0; l < kPack; ++l) {
+      const int src = l < lanes ? l : 0;  // pad with copies of lane 0
+      const std::int32_t* nd = m.cellNodes(cells[src]);
+      double X[n][3];
+      for (int k = 0; k < n; ++k)
+        for (int a = 0; a < 3; ++a) X[k][a] = xyz[3 * std::ptrdiff_t(nd[k]) + a];
+      M.set(l, X);
+      for (int a = 0; a < 3; ++a) pl[a][l] = p[src][a] - X[0][a];
+    }
+    newtonPacked<T>(M, pl, elements::detail::kCentreOf<T>, xi, st);
+    for (int l = 0; l < kPack; ++l) size[l] = M.size[l];
+  }
   for (int l = 0; l < lanes; ++l) {
     r[l].outcome = CellOutcome::Outside;
+    r[l].face = -1;
     if (st[l] != elements::InverseStatus::Converged) continue;
     const double x3[3] = {xi[0][l], xi[1][l], xi[2][l]};
     int f;
-    if (E::violation(x3, &f) > elements::kInsideTol) continue;
+    if (E::violation(x3, &f) > elements::kInsideTol) {
+      // Outside: the exit face as testCellNodes chooses it after a converged inverse map.
+      if constexpr (T == CellType::Tetra) {
+        r[l].face = static_cast<std::int8_t>(f);
+      } else {
+        const std::int32_t* nd = m.cellNodes(cells[l]);
+        double X[n][3];
+        for (int k = 0; k < n; ++k)
+          for (int a = 0; a < 3; ++a) X[k][a] = xyz[3 * std::ptrdiff_t(nd[k]) + a];
+        bool clearly;
+        const int g = geometricExitFace<T>(X, p[l], kBoxPad * size[l], &clearly);
+        r[l].face = static_cast<std::int8_t>(clearly ? g : f);
+      }
+      continue;
+    }
     r[l].outcome = CellOutcome::Inside;
     r[l].nodes = n;
     for (int a = 0; a < 3; ++a) r[l].xi[a] = x3[a];
