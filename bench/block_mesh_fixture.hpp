@@ -63,13 +63,16 @@ inline void perQuery(benchmark::State& st, double queries) {
       benchmark::Counter(queries * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-/// Interpolated velocity at a located point (what MeshFlowField::sample does), summed.
+/// Interpolated velocity at a located point, summed: what MeshFlowField::sample does (from the
+/// node records the locator has just read).
 inline double interpolate(const mesh::UnstructuredMesh& m, const mesh::Location& L) {
   if (L.status != mesh::LocateStatus::Inside) return 0;
-  const std::int32_t* nd = m.cellNodes(L.cell);
+  const std::int32_t* nd = m.cellNodeSlots(L.cell);
   double u = 0, v = 0, w = 0;
-  for (int k = 0; k < L.nodes; ++k)
-    u += L.weights[k] * m.u()[nd[k]], v += L.weights[k] * m.v()[nd[k]], w += L.weights[k] * m.w()[nd[k]];
+  for (int k = 0; k < L.nodes; ++k) {
+    const double* r = m.nodeRecords() + mesh::UnstructuredMesh::kRecord * std::ptrdiff_t(nd[k]);
+    u += L.weights[k] * r[3], v += L.weights[k] * r[4], w += L.weights[k] * r[5];
+  }
   return u + v + w;
 }
 

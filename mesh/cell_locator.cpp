@@ -328,7 +328,7 @@ Location CellLocator::findBvh(const Vec3& p, BvhQuery query) const {
 Location CellLocator::findBruteForce(const Vec3& p) const {
   const UnstructuredMesh& m = *impl_->mesh;
   const double q[3] = {p[0], p[1], m.dimension() == 2 ? 0.0 : p[2]};
-  const double* xyz = m.xyz();
+  const double* rec = m.nodeRecords();
   const int dim = m.dimension();
   Location L;
   std::int32_t failed = -1;
@@ -338,9 +338,9 @@ Location CellLocator::findBruteForce(const Vec3& p) const {
     const int n = m.cellNodeCount(c);
     double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
     for (int a = 0; a < dim; ++a) {
-      lo[a] = hi[a] = xyz[3 * std::ptrdiff_t(nd[0]) + a];
+      lo[a] = hi[a] = rec[UnstructuredMesh::kRecord * std::ptrdiff_t(nd[0]) + a];
       for (int k = 1; k < n; ++k) {
-        const double v = xyz[3 * std::ptrdiff_t(nd[k]) + a];
+        const double v = rec[UnstructuredMesh::kRecord * std::ptrdiff_t(nd[k]) + a];
         lo[a] = std::min(lo[a], v), hi[a] = std::max(hi[a], v);
       }
     }

@@ -217,7 +217,8 @@ int UnstructuredMesh::findBoundary(const std::string& name) const {
 
 std::size_t UnstructuredMesh::memoryBytes() const {
   std::size_t b = 0;
-  for (const auto* v : {&x_, &y_, &z_, &u_, &v_, &w_, &rho_, &xyz_}) b += v->capacity() * sizeof(double);
+  for (const auto* v : {&x_, &y_, &z_, &u_, &v_, &w_, &rho_}) b += v->capacity() * sizeof(double);
+  b += rec_.capacity() * sizeof(double) + slots_.capacity() * sizeof(std::int32_t);
   b += type_.capacity() * sizeof(CellType);
   b += (offset_.capacity() + conn_.capacity() + nbr_.capacity()) * sizeof(std::int32_t);
   b += file_cell_id_.capacity() * sizeof(std::int64_t);
@@ -768,11 +769,21 @@ UnstructuredMesh buildMesh(const RawMesh& raw, const MeshOptions& opt) {
       m.boundary_wall_[std::size_t(b)] = wall ? 1 : 0;
     }
   }
-  m.xyz_.resize(3 * m.x_.size());
+  // ---- the copies for point location ------------------------------------------------------------
+  constexpr int kRec = UnstructuredMesh::kRecord;
+  m.rec_.assign(kRec * m.x_.size(), 0.0);
   for (std::size_t n = 0; n < m.x_.size(); ++n) {
-    m.xyz_[3 * n] = m.x_[n];
-    m.xyz_[3 * n + 1] = m.y_[n];
-    m.xyz_[3 * n + 2] = m.z_[n];
+    double* r = &m.rec_[kRec * n];
+    r[0] = m.x_[n], r[1] = m.y_[n], r[2] = m.z_[n];
+    r[3] = m.u_[n], r[4] = m.v_[n], r[5] = m.w_[n];
+    r[6] = m.rho_.empty() ? 0.0 : m.rho_[n];
+  }
+  constexpr int kSlots = UnstructuredMesh::kMaxCellNodes;
+  m.slots_.resize(kSlots * nc);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const std::int32_t* nd = m.cellNodes(std::int32_t(c));
+    const int k = m.cellNodeCount(std::int32_t(c));
+    for (int i = 0; i < kSlots; ++i) m.slots_[kSlots * c + i] = nd[i < k ? i : 0];
   }
   return m;
 }

@@ -6,6 +6,7 @@
 // checking it once (STYLE.md section 3) so that nothing downstream has to.
 #include <cstddef>
 #include <cstdint>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,22 @@
 namespace icetraj::mesh {
 
 using kernel::Vec3;
+
+/// std::allocator with cache-line alignment (the node records below are one line each).
+template <class T>
+struct CacheLineAllocator {
+  using value_type = T;
+  static constexpr std::align_val_t kAlign{64};
+  CacheLineAllocator() = default;
+  template <class U>
+  CacheLineAllocator(const CacheLineAllocator<U>&) noexcept {}
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlign)); }
+  void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, kAlign); }
+  template <class U>
+  bool operator==(const CacheLineAllocator<U>&) const noexcept {
+    return true;
+  }
+};
 
 /// CFD axes -> airplane axes: p_air = R (scale * length_scale * p_cfd) + translate,
 /// v_air = R (velocity_scale * v_cfd) (the geometric scale does not scale velocities).
@@ -87,9 +104,6 @@ class UnstructuredMesh {
   const double* w() const { return w_.data(); }
   bool hasDensity() const { return !rho_.empty(); }
   const double* rho() const { return rho_.empty() ? nullptr : rho_.data(); }  // kg/m^3
-  /// The coordinates again, interleaved (x, y, z of node n at 3 n): what point location reads, so
-  /// that a cell's nodes cost one cache line each instead of three on a large mesh.
-  const double* xyz() const { return xyz_.data(); }
   Vec3 node(std::int32_t n) const { return {x_[n], y_[n], z_[n]}; }
   Vec3 nodeVelocity(std::int32_t n) const { return {u_[n], v_[n], w_[n]}; }
 
@@ -105,6 +119,17 @@ class UnstructuredMesh {
   double cellVolume(std::int32_t c) const;  // area in 2D
   Vec3 cellCentroid(std::int32_t c) const;  // node average
   const CellType* types() const { return type_.data(); }
+
+  // ---- copies for point location --------------------------------------------------------------
+  // On a mesh larger than the caches, locating and interpolating is a chain of dependent misses
+  // (cell -> offset -> connectivity -> six node arrays). These copies shorten it: a cell's node
+  // list is found from its index alone, and one cache line holds all a query reads of a node.
+  static constexpr int kRecord = 8;  // doubles per node record
+  /// Node n's record at kRecord * n, 64-byte aligned: x, y, z, u, v, w, rho (0 without density), 0.
+  const double* nodeRecords() const { return rec_.data(); }
+  /// The nodes of cell c in kMaxCellNodes slots (those beyond cellNodeCount(c) repeat node 0).
+  static constexpr int kMaxCellNodes = 8;
+  const std::int32_t* cellNodeSlots(std::int32_t c) const { return slots_.data() + std::size_t(c) * kMaxCellNodes; }
   const std::int32_t* offsets() const { return offset_.data(); }
   const std::int32_t* connectivity() const { return conn_.data(); }
 
@@ -136,7 +161,8 @@ class UnstructuredMesh {
   std::string source_;
   int dim_ = 3;
   std::vector<double> x_, y_, z_, u_, v_, w_, rho_;
-  std::vector<double> xyz_;  // x_, y_, z_ interleaved
+  std::vector<double, CacheLineAllocator<double>> rec_;  // node records
+  std::vector<std::int32_t> slots_;                      // cell node slots
   std::vector<CellType> type_;
   std::vector<std::int32_t> offset_{0}, conn_;
   std::vector<std::int64_t> file_cell_id_;

@@ -97,19 +97,17 @@ void MeshFlowField::store(const FlowQuery& q, std::size_t i, const Location& L) 
   std::uint8_t flag = kernel::kFlowOk;
   double u = 0, v = 0, w = 0, rho = free_rho_;
   if (L.status == LocateStatus::Inside) {
-    const std::int32_t* nd = m.cellNodes(L.cell);
-    const double* U = m.u();
-    const double* V = m.v();
-    const double* W = m.w();
-    const double* R = m.rho();
+    // from the node records, whose lines the locator has just read
+    const std::int32_t* nd = m.cellNodeSlots(L.cell);
+    const double* rec = m.nodeRecords();
     rho = 0;
     for (int k = 0; k < L.nodes; ++k) {
       const double N = L.weights[k];
-      const std::int32_t n = nd[k];
-      u += N * U[n];
-      v += N * V[n];
-      w += N * W[n];
-      if (R) rho += N * R[n];
+      const double* r = rec + UnstructuredMesh::kRecord * std::ptrdiff_t(nd[k]);
+      u += N * r[3];
+      v += N * r[4];
+      w += N * r[5];
+      rho += N * r[6];
     }
   } else if (L.status == LocateStatus::Outside) {
     if (L.boundary >= 0 && m.isWall(L.boundary)) {

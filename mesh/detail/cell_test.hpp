@@ -200,11 +200,11 @@ inline void testCellNodes(const double (*X)[3], const double* p, CellTest& r, bo
 template <CellType T>
 inline void testCellT(const UnstructuredMesh& m, std::int32_t c, const double* p, CellTest& r, bool prefilter) {
   constexpr int n = elements::Element<T>::kNodes;
-  const std::int32_t* nd = m.cellNodes(c);
-  const double* xyz = m.xyz();
+  const std::int32_t* nd = m.cellNodeSlots(c);
+  const double* rec = m.nodeRecords();
   double X[n][3];
   for (int k = 0; k < n; ++k) {
-    const double* q = xyz + 3 * std::ptrdiff_t(nd[k]);
+    const double* q = rec + UnstructuredMesh::kRecord * std::ptrdiff_t(nd[k]);
     X[k][0] = q[0];
     X[k][1] = q[1];
     X[k][2] = q[2];

@@ -122,15 +122,18 @@ struct PackedMap<CellType::Pyramid> {
 /// Newton for kPack lanes at once: the scalar newtonLocal's rules (residual below 1e-14 of the
 /// cell size, or a step below kNewtonTol; singular Jacobian; divergence) applied per lane. Lanes
 /// keep iterating in lockstep until all have stopped; a stopped lane's xi is no longer updated.
+/// Every loop is over the lanes without branches (selects), so that it vectorises: the per-lane
+/// bookkeeping written with early exits cost as much as the arithmetic.
 template <CellType T>
 inline void newtonPacked(const PackedMap<T>& M, const double (*pl)[kPack], const double* centre, double (*xi)[kPack],
                          elements::InverseStatus* st) {
   using elements::InverseStatus;
-  bool done[kPack];
+  // Lane state: 0 running, else the InverseStatus it stopped with (as a double: one vector type).
+  constexpr double kRunning = 0, kConverged = 1, kSingular = 2, kFar = 3, kDiverged = 4;
+  double state[kPack];
   for (int l = 0; l < kPack; ++l) {
     for (int a = 0; a < 3; ++a) xi[a][l] = centre[a];
-    done[l] = false;
-    st[l] = InverseStatus::NotConverged;
+    state[l] = kRunning;
   }
   for (int it = 1; it <= elements::kNewtonMaxIter; ++it) {
     double x[3][kPack], J[3][3][kPack], r[3][kPack], dxi[3][kPack], ok[kPack];
@@ -158,35 +161,34 @@ inline void newtonPacked(const PackedMap<T>& M, const double (*pl)[kPack], const
       dxi[1][l] = (c01 * r[0][l] + c11 * r[1][l] + c21 * r[2][l]) * inv;
       dxi[2][l] = (c02 * r[0][l] + c12 * r[1][l] + c22 * r[2][l]) * inv;
     }
-    bool all = true;
+    double running = 0;
     for (int l = 0; l < kPack; ++l) {
-      if (done[l]) continue;
+      // newtonLocal's order: residual small -> converged (xi kept); singular -> stop (xi kept);
+      // else step, then step small -> converged, first step far -> Far, |xi| huge -> diverged.
       const double res = std::max(std::fabs(r[0][l]), std::max(std::fabs(r[1][l]), std::fabs(r[2][l])));
-      if (res <= 1e-14 * M.size[l]) {
-        st[l] = InverseStatus::Converged;
-        done[l] = true;
-        continue;
-      }
-      if (ok[l] == 0.0) {
-        st[l] = InverseStatus::Singular;
-        done[l] = true;
-        continue;
-      }
-      for (int a = 0; a < 3; ++a) xi[a][l] += dxi[a][l];
       const double step = std::max(std::fabs(dxi[0][l]), std::max(std::fabs(dxi[1][l]), std::fabs(dxi[2][l])));
-      if (step < elements::kNewtonTol) {
-        st[l] = InverseStatus::Converged;
-        done[l] = true;
-      } else if (it == 1 && step > kFarStep) {
-        st[l] = InverseStatus::Far;
-        done[l] = true;
-      } else if (!(std::fabs(xi[0][l]) + std::fabs(xi[1][l]) + std::fabs(xi[2][l]) < 1e3)) {
-        done[l] = true;
-      }
-      all = all && done[l];
+      const bool run = state[l] == kRunning;
+      const bool small_res = res <= 1e-14 * M.size[l];
+      const bool singular = ok[l] == 0.0;
+      const bool update = run && !small_res && !singular;
+      for (int a = 0; a < 3; ++a) xi[a][l] = update ? xi[a][l] + dxi[a][l] : xi[a][l];
+      const double sum = std::fabs(xi[0][l]) + std::fabs(xi[1][l]) + std::fabs(xi[2][l]);
+      const double next = small_res                     ? kConverged
+                          : singular                    ? kSingular
+                          : step < elements::kNewtonTol ? kConverged
+                          : (it == 1 && step > kFarStep) ? kFar
+                          : !(sum < 1e3)                ? kDiverged
+                                                        : kRunning;
+      state[l] = run ? next : state[l];
+      running += state[l] == kRunning ? 1.0 : 0.0;
     }
-    if (all) return;
+    if (running == 0) break;
   }
+  for (int l = 0; l < kPack; ++l)
+    st[l] = state[l] == kConverged  ? InverseStatus::Converged
+            : state[l] == kSingular ? InverseStatus::Singular
+            : state[l] == kFar      ? InverseStatus::Far
+                                    : InverseStatus::NotConverged;
 }
 
 /// Barycentric coordinates of kPack tetrahedra at once: elements::tetBarycentric lane-wise (same
@@ -226,7 +228,7 @@ inline void testPacked(const UnstructuredMesh& m, const std::int32_t* cells, con
                        CellTest* r) {
   using E = elements::Element<T>;
   constexpr int n = E::kNodes;
-  const double* xyz = m.xyz();
+  const double* rec = m.nodeRecords();
   double pl[3][kPack], xi[3][kPack];
   elements::InverseStatus st[kPack];
   double size[kPack];
@@ -234,9 +236,9 @@ inline void testPacked(const UnstructuredMesh& m, const std::int32_t* cells, con
     double X[4][3][kPack];
     for (int l = 0; l < kPack; ++l) {
       const int src = l < lanes ? l : 0;  // pad with copies of lane 0
-      const std::int32_t* nd = m.cellNodes(cells[src]);
+      const std::int32_t* nd = m.cellNodeSlots(cells[src]);
       for (int k = 0; k < 4; ++k)
-        for (int a = 0; a < 3; ++a) X[k][a][l] = xyz[3 * std::ptrdiff_t(nd[k]) + a];
+        for (int a = 0; a < 3; ++a) X[k][a][l] = rec[UnstructuredMesh::kRecord * std::ptrdiff_t(nd[k]) + a];
       for (int a = 0; a < 3; ++a) pl[a][l] = p[src][a] - X[0][a][l];
     }
     bool ok[kPack];
@@ -246,10 +248,10 @@ inline void testPacked(const UnstructuredMesh& m, const std::int32_t* cells, con
     PackedMap<T> M;
     for (int l = 0; l < kPack; ++l) {
       const int src = l < lanes ? l : 0;  // pad with copies of lane 0
-      const std::int32_t* nd = m.cellNodes(cells[src]);
+      const std::int32_t* nd = m.cellNodeSlots(cells[src]);
       double X[n][3];
       for (int k = 0; k < n; ++k)
-        for (int a = 0; a < 3; ++a) X[k][a] = xyz[3 * std::ptrdiff_t(nd[k]) + a];
+        for (int a = 0; a < 3; ++a) X[k][a] = rec[UnstructuredMesh::kRecord * std::ptrdiff_t(nd[k]) + a];
       M.set(l, X);
       for (int a = 0; a < 3; ++a) pl[a][l] = p[src][a] - X[0][a];
     }
@@ -267,10 +269,10 @@ inline void testPacked(const UnstructuredMesh& m, const std::int32_t* cells, con
       if constexpr (T == CellType::Tetra) {
         r[l].face = static_cast<std::int8_t>(f);
       } else {
-        const std::int32_t* nd = m.cellNodes(cells[l]);
+        const std::int32_t* nd = m.cellNodeSlots(cells[l]);
         double X[n][3];
         for (int k = 0; k < n; ++k)
-          for (int a = 0; a < 3; ++a) X[k][a] = xyz[3 * std::ptrdiff_t(nd[k]) + a];
+          for (int a = 0; a < 3; ++a) X[k][a] = rec[UnstructuredMesh::kRecord * std::ptrdiff_t(nd[k]) + a];
         bool clearly;
         const int g = geometricExitFace<T>(X, p[l], kBoxPad * size[l], &clearly);
         r[l].face = static_cast<std::int8_t>(clearly ? g : f);
