@@ -40,7 +40,7 @@ Fixture& fixture() {
 void meshCounters(benchmark::State& st) { icetraj::bench::memoryCounters(st, fixture()); }
 
 // (a) The walk: particles on straight lines through the cube (reflected at its faces), sampled
-// in tiles of 128 lanes through MeshFlowField::sample with their cell hints, as the integrator
+// in tiles of 128 lanes through MeshFlowField::sample with their cell hints and Newton starts (FlowQuery::xi), as the integrator
 // does once per RK4 stage. Args: step in % of the cell size; 0 = 4096 particles scattered over
 // the whole mesh in random directions (the worst case for the caches), 1 = a stream of 1024
 // released in a 0.05-wide cube flying roughly along +x (fragments shed from one place).
@@ -56,6 +56,7 @@ void BM_WalkTrajectories(benchmark::State& st) {
       w(n_lanes), rho(n_lanes);
   std::vector<std::uint8_t> act(n_lanes, 1), flag(n_lanes);
   std::vector<std::int32_t> cell(n_lanes, -1);
+  std::vector<double> xi(3 * n_lanes, std::nan(""));  // Newton's starts, as the integrator keeps them
   for (std::size_t i = 0; i < n_lanes; ++i) {
     x[i] = f.points[i][0], y[i] = f.points[i][1], z[i] = f.points[i][2];
     double a = G(rng), b = G(rng), c = G(rng);
@@ -73,6 +74,7 @@ void BM_WalkTrajectories(benchmark::State& st) {
     q.active = act.data() + i0;
     q.u = u.data() + i0, q.v = v.data() + i0, q.w = w.data() + i0, q.rho = rho.data() + i0;
     q.cell = cell.data() + i0;
+    for (int a = 0; a < 3; ++a) q.xi[a] = xi.data() + a * n_lanes + i0;
     q.flag = flag.data() + i0;
     f.flow->sample(q);
   };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "kernel/error.hpp"
 
@@ -68,6 +69,8 @@ ParticleBatch::ParticleBatch(Model model, std::size_t n) : model_(model), n_(n),
   stage_flag_.assign(np_, 0);
   active8_.assign(np_, 0);
   cell_stage_.assign(np_, -1);
+  xi_.assign(3 * np_, std::numeric_limits<double>::quiet_NaN());
+  xi_stage_.assign(3 * np_, std::numeric_limits<double>::quiet_NaN());
 }
 
 void ParticleBatch::set(std::size_t i, const FragmentState& s, const FragmentParams& p, double t0) {
@@ -121,6 +124,7 @@ void ParticleBatch::set(std::size_t i, const FragmentState& s, const FragmentPar
   pr(par::kAirDensity) = p.air_density;
   t_[i] = t0;
   cell_[i] = -1;
+  for (int a = 0; a < 3; ++a) xi_[std::size_t(a) * np_ + i] = std::numeric_limits<double>::quiet_NaN();
   status_[i] = Status::Active;
   events_[i] = LaneEvent{};
   last_switch_[i] = -10.0;
@@ -157,6 +161,7 @@ void ParticleBatch::moveLane(std::size_t from, std::size_t to) {
   for (int c = 0; c < par::kCount; ++c) params_[std::size_t(c) * np_ + to] = params_[std::size_t(c) * np_ + from];
   t_[to] = t_[from];
   cell_[to] = cell_[from];
+  for (int a = 0; a < 3; ++a) xi_[std::size_t(a) * np_ + to] = xi_[std::size_t(a) * np_ + from];
   status_[to] = status_[from];
   events_[to] = events_[from];
   last_switch_[to] = last_switch_[from];

@@ -121,6 +121,9 @@ class ParticleBatch {
   std::vector<double> piece0_, switched_, last_switch_, side_, need_;  // np_ each
   std::vector<std::uint8_t> flow_flag_, stage_flag_, active8_;  // np_ each
   std::vector<std::int32_t> cell_stage_;
+  // 3 * np_: the parametric coordinates in cell_ (FlowQuery::xi); after a scalar path moved cell_
+  // they may belong to another cell, which costs Newton a worse start, never a wrong answer.
+  std::vector<double> xi_, xi_stage_;
   std::vector<std::uint32_t> reloc_;  // np_: lanes whose switch is relocated this step
   std::vector<double> reloc_ws_;      // their compact columns (integrator.cpp, relocateUniformLanes)
   std::int64_t steps_ = 0;

@@ -29,6 +29,10 @@ struct FlowQuery {
   double* w = nullptr;
   double* rho = nullptr;        // out, only when hasDensity(): local air density, kg/m^3
   std::int32_t* cell = nullptr; // in/out: per-lane cell hint for mesh fields (-1: unknown)
+  /// in/out, optional, with cell (mesh fields): the point's parametric coordinates in its cell,
+  /// three columns. The lane's next query starts Newton's inverse map there instead of at the
+  /// cell centre (NaN: at the centre); a point moving a little converges in fewer iterations.
+  double* xi[3] = {nullptr, nullptr, nullptr};
   std::uint8_t* flag = nullptr; // out: FlowFlag per lane
 };
 

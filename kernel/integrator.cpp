@@ -548,6 +548,7 @@ struct Integrator::Impl {
     q.w = b.air_.data() + 2 * np + i0;
     q.rho = b.rho_.data() + i0;
     q.cell = b.cell_stage_.data() + i0;
+    for (int a = 0; a < 3; ++a) q.xi[a] = b.xi_stage_.data() + std::size_t(a) * np + i0;
     q.flag = b.flow_flag_.data() + i0;
     C.flow->sample(q);
     for (std::size_t i = i0; i < i1; ++i) {
@@ -591,7 +592,11 @@ struct Integrator::Impl {
       }
     }
     for (int c = 0; c < D; ++c) std::memcpy(y0 + std::size_t(c) * np, y + std::size_t(c) * np, sizeof(double) * hi);
-    if (!kUniform) std::copy(b.cell_.begin(), b.cell_.begin() + hi, b.cell_stage_.begin());
+    if (!kUniform) {
+      std::copy(b.cell_.begin(), b.cell_.begin() + hi, b.cell_stage_.begin());
+      for (int a = 0; a < 3; ++a)
+        std::memcpy(b.xi_stage_.data() + std::size_t(a) * np, b.xi_.data() + std::size_t(a) * np, sizeof(double) * hi);
+    }
     for (std::size_t t0 = 0; t0 < hi; t0 += kTile) {
       const std::size_t t1 = std::min(hi, t0 + kTile);
       if (!kUniform) sampleTile<Rhs, kUniform>(C, b, t0, t1, y0);
@@ -613,7 +618,10 @@ struct Integrator::Impl {
     if (!kUniform) {
       // The first stage's cell is the hint for the next step's walk (the mesh issue uses it).
       for (std::size_t i = 0; i < hi; ++i)
-        if (act[i] != 0.0) b.cell_[i] = b.cell_stage_[i];
+        if (act[i] != 0.0) {
+          b.cell_[i] = b.cell_stage_[i];
+          for (int a = 0; a < 3; ++a) b.xi_[std::size_t(a) * np + i] = b.xi_stage_[std::size_t(a) * np + i];
+        }
     }
     ++b.steps_;
     // Cheap screening in one vectorised pass; the rare lanes that need more go to attend().

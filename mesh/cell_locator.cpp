@@ -397,26 +397,26 @@ int packedKind(const UnstructuredMesh& m, std::int32_t h) {
   }
 }
 
-void testPackedKind(int kind, const UnstructuredMesh& m, const std::int32_t* cells, const double (*p)[3], int lanes,
-                    CellTest* r) {
+void testPackedKind(int kind, const UnstructuredMesh& m, const std::int32_t* cells, const double (*p)[3],
+                    const double* const* start, int lanes, CellTest* r) {
   switch (kind) {
-    case 0: detail::testPacked<CellType::Hexahedron>(m, cells, p, lanes, r); break;
-    case 1: detail::testPacked<CellType::Wedge>(m, cells, p, lanes, r); break;
-    case 2: detail::testPacked<CellType::Pyramid>(m, cells, p, lanes, r); break;
-    default: detail::testPacked<CellType::Tetra>(m, cells, p, lanes, r); break;
+    case 0: detail::testPacked<CellType::Hexahedron>(m, cells, p, start, lanes, r); break;
+    case 1: detail::testPacked<CellType::Wedge>(m, cells, p, start, lanes, r); break;
+    case 2: detail::testPacked<CellType::Pyramid>(m, cells, p, start, lanes, r); break;
+    default: detail::testPacked<CellType::Tetra>(m, cells, p, start, lanes, r); break;
   }
 }
 
 }  // namespace
 
-Location CellLocator::find(const Vec3& p, std::int32_t hint) const {
+Location CellLocator::find(const Vec3& p, std::int32_t hint, const double* xi_start) const {
   // The hint test runs through the packed code (one lane) so that find() and findBatch() give
   // the same bits.
   const int kind = packedKind(*impl_->mesh, hint);
   if (kind >= 0) {
     const double q[1][3] = {{p[0], p[1], p[2]}};
     CellTest r[1];
-    testPackedKind(kind, *impl_->mesh, &hint, q, 1, r);
+    testPackedKind(kind, *impl_->mesh, &hint, q, &xi_start, 1, r);
     if (r[0].outcome == CellOutcome::Inside) {
       Location L;
       fillInside(L, hint, r[0]);
@@ -463,7 +463,8 @@ Location CellLocator::findFrom(const Vec3& p, std::int32_t hint, const detail::C
 }
 
 void CellLocator::findBatch(std::size_t n, const double* x, const double* y, const double* z,
-                            const std::uint8_t* active, const std::int32_t* hint, Location* out) const {
+                            const std::uint8_t* active, const std::int32_t* hint, const double* const* xi_start,
+                            Location* out) const {
   const UnstructuredMesh& m = *impl_->mesh;
   constexpr std::size_t kChunk = 64;
   for (std::size_t i0 = 0; i0 < n; i0 += kChunk) {
@@ -486,14 +487,20 @@ void CellLocator::findBatch(std::size_t n, const double* x, const double* y, con
       for (int k0 = 0; k0 < count[kind]; k0 += detail::kPack) {
         const int lanes = std::min(detail::kPack, count[kind] - k0);
         std::int32_t cells[detail::kPack];
-        double p[detail::kPack][3];
+        double p[detail::kPack][3], given[detail::kPack][3];
+        const double* start[detail::kPack];
         CellTest r[detail::kPack];
         for (int l = 0; l < lanes; ++l) {
           const std::uint32_t i = bucket[kind][k0 + l];
           cells[l] = hint[i];
           p[l][0] = x[i], p[l][1] = y[i], p[l][2] = z[i];
+          start[l] = nullptr;
+          if (xi_start) {
+            for (int a = 0; a < 3; ++a) given[l][a] = xi_start[a][i];
+            start[l] = given[l];
+          }
         }
-        testPackedKind(kind, m, cells, p, lanes, r);
+        testPackedKind(kind, m, cells, p, start, lanes, r);
         for (int l = 0; l < lanes; ++l) {
           const std::uint32_t i = bucket[kind][k0 + l];
           if (r[l].outcome == CellOutcome::Inside) {

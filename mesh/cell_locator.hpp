@@ -69,15 +69,22 @@ class CellLocator {
 
   /// The cell holding p, or -1 (outside, or the inverse map failed). hint < 0: no hint.
   std::int32_t locate(const Vec3& p, std::int32_t hint = -1) const;
-  /// locate() with everything it found.
-  Location find(const Vec3& p, std::int32_t hint = -1) const;
   /**
-   * find() for n points (SoA) with hints: out[i] = find({x[i], y[i], z[i]}, hint[i]) for the lanes
-   * with active[i] != 0 (active may be null: all), others untouched. The same answers, bit for bit,
-   * as find() lane by lane; faster, because the hint cells of several lanes are tested together.
+   * locate() with everything it found. xi_start (optional): parametric coordinates in the hint
+   * cell where the inverse map's Newton iteration starts (a previous answer of a point moving
+   * nearby: fewer iterations), used when they lie in the reference element; else the centre. The
+   * cell found does not depend on it; xi and the weights do, at round-off.
+   */
+  Location find(const Vec3& p, std::int32_t hint = -1, const double* xi_start = nullptr) const;
+  /**
+   * find() for n points (SoA) with hints: out[i] = find({x[i], y[i], z[i]}, hint[i], start_i) for
+   * the lanes with active[i] != 0 (active may be null: all), others untouched, where start_i =
+   * {xi_start[0][i], xi_start[1][i], xi_start[2][i]} (xi_start null: none). The same answers, bit
+   * for bit, as find() lane by lane; faster, because the hint cells of several lanes are tested
+   * together.
    */
   void findBatch(std::size_t n, const double* x, const double* y, const double* z, const std::uint8_t* active,
-                 const std::int32_t* hint, Location* out) const;
+                 const std::int32_t* hint, const double* const* xi_start, Location* out) const;
 
   // ---- the pieces, for tests and benchmarks -----------------------------------------------
   /// Walk only, from start (no fallback): Inside, Failed, or Outside with boundary >= 0 when the

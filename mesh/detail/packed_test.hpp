@@ -125,14 +125,14 @@ struct PackedMap<CellType::Pyramid> {
 /// Every loop is over the lanes without branches (selects), so that it vectorises: the per-lane
 /// bookkeeping written with early exits cost as much as the arithmetic.
 template <CellType T>
-inline void newtonPacked(const PackedMap<T>& M, const double (*pl)[kPack], const double* centre, double (*xi)[kPack],
-                         elements::InverseStatus* st) {
+inline void newtonPacked(const PackedMap<T>& M, const double (*pl)[kPack], const double (*start)[kPack],
+                         double (*xi)[kPack], elements::InverseStatus* st) {
   using elements::InverseStatus;
   // Lane state: 0 running, else the InverseStatus it stopped with (as a double: one vector type).
   constexpr double kRunning = 0, kConverged = 1, kSingular = 2, kFar = 3, kDiverged = 4;
   double state[kPack];
   for (int l = 0; l < kPack; ++l) {
-    for (int a = 0; a < 3; ++a) xi[a][l] = centre[a];
+    for (int a = 0; a < 3; ++a) xi[a][l] = start[a][l];
     state[l] = kRunning;
   }
   for (int it = 1; it <= elements::kNewtonMaxIter; ++it) {
@@ -215,17 +215,33 @@ inline void tetBarycentricPacked(const double (*X)[3][kPack], const double (*pl)
   }
 }
 
+/// Where Newton starts for a lane: the given parametric point when it lies in the reference
+/// element (the lane's last answer in this cell), else the centre (no start, NaN, a start from
+/// another cell that falls outside, or near the pyramid's apex, where its map is singular).
+template <CellType T>
+inline void newtonStart(const double* given, double (*start)[kPack], int l) {
+  const double* c = elements::detail::kCentreOf<T>;
+  bool use = given != nullptr;
+  if (use) {
+    int f;
+    use = elements::Element<T>::violation(given, &f) <= 1e-6 && (T != CellType::Pyramid || given[2] < 0.9);
+  }
+  for (int a = 0; a < 3; ++a) start[a][l] = use ? given[a] : c[a];
+}
+
 /**
  * Inside test of kPack (cell, point) lanes of one 3D type. A lane found inside gets outcome
  * Inside with xi and the weights. A lane found outside with the verdict the scalar test
  * (testCellNodes) would reach from the same inverse map gets outcome Outside and the exit face
  * (face >= 0), so the walk goes on from the neighbour without testing this cell again. Every
  * other lane (inverse map far, singular or not converged, a degenerate tetrahedron) gets Outside
- * with face -1: undecided, the scalar test decides it.
+ * with face -1: undecided, the scalar test decides it. start: per lane, where Newton's inverse map
+ * starts (null, or a lane's null: the centre; see newtonStart). The verdict does not depend on
+ * the start; xi and the weights do, at round-off.
  */
 template <CellType T>
-inline void testPacked(const UnstructuredMesh& m, const std::int32_t* cells, const double (*p)[3], int lanes,
-                       CellTest* r) {
+inline void testPacked(const UnstructuredMesh& m, const std::int32_t* cells, const double (*p)[3],
+                       const double* const* start, int lanes, CellTest* r) {
   using E = elements::Element<T>;
   constexpr int n = E::kNodes;
   const double* rec = m.nodeRecords();
@@ -246,8 +262,10 @@ inline void testPacked(const UnstructuredMesh& m, const std::int32_t* cells, con
     for (int l = 0; l < kPack; ++l) st[l] = ok[l] ? elements::InverseStatus::Converged : elements::InverseStatus::Singular;
   } else {
     PackedMap<T> M;
+    double xi0[3][kPack];
     for (int l = 0; l < kPack; ++l) {
       const int src = l < lanes ? l : 0;  // pad with copies of lane 0
+      newtonStart<T>(start ? start[src] : nullptr, xi0, l);
       const std::int32_t* nd = m.cellNodeSlots(cells[src]);
       double X[n][3];
       for (int k = 0; k < n; ++k)
@@ -255,7 +273,7 @@ inline void testPacked(const UnstructuredMesh& m, const std::int32_t* cells, con
       M.set(l, X);
       for (int a = 0; a < 3; ++a) pl[a][l] = p[src][a] - X[0][a];
     }
-    newtonPacked<T>(M, pl, elements::detail::kCentreOf<T>, xi, st);
+    newtonPacked<T>(M, pl, xi0, xi, st);
     for (int l = 0; l < kPack; ++l) size[l] = M.size[l];
   }
   for (int l = 0; l < lanes; ++l) {

@@ -267,28 +267,47 @@ TEST(CellLocator, BatchGivesTheSameBitsAsOneLaneAtATime) {
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> U(-0.02, 0.02);
   const std::size_t n = 1000;
-  std::vector<double> x(n), y(n), z(n);
+  std::vector<double> x(n), y(n), z(n), xi[3];
+  for (auto& c : xi) c.assign(n, std::nan(""));
   std::vector<std::int32_t> hint(n);
   std::vector<std::uint8_t> active(n, 1);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 p = randomPoint(rng, m, 0.03);
-    hint[i] = i % 7 == 0 ? -1 : loc.locate({p[0] + U(rng), p[1] + U(rng), p[2] + U(rng)});  // a nearby cell
+    const Location near = loc.find({p[0] + U(rng), p[1] + U(rng), p[2] + U(rng)});  // a nearby point's cell
+    hint[i] = i % 7 == 0 ? -1 : (near.status == LocateStatus::Inside ? near.cell : -1);
+    // Newton starts: the nearby point's xi (as a moving lane has), none (NaN), or one outside the
+    // reference element (a start left over from another cell: the centre is used instead)
+    for (int a = 0; a < 3; ++a)
+      xi[a][i] = i % 3 == 0 ? std::nan("") : (i % 3 == 1 && near.status == LocateStatus::Inside ? near.xi[a] : 1.7);
     x[i] = p[0], y[i] = p[1], z[i] = p[2];
     active[i] = i % 11 != 5;
   }
-  std::vector<Location> out(n);
-  for (auto& L : out) L.cell = -77;
-  loc.findBatch(n, x.data(), y.data(), z.data(), active.data(), hint.data(), out.data());
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!active[i]) {
-      EXPECT_EQ(out[i].cell, -77);
-      continue;
+  const double* start[3] = {xi[0].data(), xi[1].data(), xi[2].data()};
+  for (const bool warm : {false, true}) {
+    std::vector<Location> out(n);
+    for (auto& L : out) L.cell = -77;
+    loc.findBatch(n, x.data(), y.data(), z.data(), active.data(), hint.data(), warm ? start : nullptr, out.data());
+    int started = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!active[i]) {
+        EXPECT_EQ(out[i].cell, -77);
+        continue;
+      }
+      const double s[3] = {xi[0][i], xi[1][i], xi[2][i]};
+      const Location L = loc.find({x[i], y[i], z[i]}, hint[i], warm ? s : nullptr);
+      ASSERT_EQ(int(L.status), int(out[i].status)) << i;
+      ASSERT_EQ(L.cell, out[i].cell) << i;
+      EXPECT_EQ(L.boundary, out[i].boundary);
+      for (int k = 0; k < L.nodes; ++k) EXPECT_EQ(L.weights[k], out[i].weights[k]) << i;  // bit for bit
+      // The start changes the weights at round-off only, never the cell.
+      const Location C = loc.find({x[i], y[i], z[i]}, hint[i]);
+      ASSERT_EQ(C.cell, L.cell) << i;
+      for (int k = 0; k < L.nodes; ++k) EXPECT_NEAR(C.weights[k], L.weights[k], 1e-12) << i;
+      started += warm && std::isfinite(s[0]) && s[0] != 1.7 && hint[i] >= 0;
     }
-    const Location L = loc.find({x[i], y[i], z[i]}, hint[i]);
-    ASSERT_EQ(int(L.status), int(out[i].status)) << i;
-    ASSERT_EQ(L.cell, out[i].cell) << i;
-    EXPECT_EQ(L.boundary, out[i].boundary);
-    for (int k = 0; k < L.nodes; ++k) EXPECT_EQ(L.weights[k], out[i].weights[k]) << i;  // bit for bit
+    if (warm) {
+      EXPECT_GT(started, 200);
+    }
   }
 }
 
