@@ -72,8 +72,9 @@ class CellLocator {
   /**
    * locate() with everything it found. xi_start (optional): parametric coordinates in the hint
    * cell where the inverse map's Newton iteration starts (a previous answer of a point moving
-   * nearby: fewer iterations), used when they lie in the reference element; else the centre. The
-   * cell found does not depend on it; xi and the weights do, at round-off.
+   * nearby: fewer iterations), used when they lie in the reference element; else the centre. xi
+   * and the weights depend on it at round-off, the cell found only for a point within round-off of
+   * a shared face (which both cells hold).
    */
   Location find(const Vec3& p, std::int32_t hint = -1, const double* xi_start = nullptr) const;
   /**

@@ -236,8 +236,9 @@ inline void newtonStart(const double* given, double (*start)[kPack], int l) {
  * (face >= 0), so the walk goes on from the neighbour without testing this cell again. Every
  * other lane (inverse map far, singular or not converged, a degenerate tetrahedron) gets Outside
  * with face -1: undecided, the scalar test decides it. start: per lane, where Newton's inverse map
- * starts (null, or a lane's null: the centre; see newtonStart). The verdict does not depend on
- * the start; xi and the weights do, at round-off.
+ * starts (null, or a lane's null: the centre; see newtonStart). xi and the weights depend on the
+ * start at round-off, so the verdict can only for a point within round-off of a face (which the
+ * cells on both sides then hold).
  */
 template <CellType T>
 inline void testPacked(const UnstructuredMesh& m, const std::int32_t* cells, const double (*p)[3],
