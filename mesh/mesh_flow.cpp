@@ -83,21 +83,21 @@ void MeshFlowField::sample(const FlowQuery& q) const {
   Location loc[kChunk];
   std::int32_t no_hint[kChunk];
   std::fill(no_hint, no_hint + kChunk, -1);
+  const bool warm = q.cell && q.xi[0] && q.xi[1] && q.xi[2];  // Newton starts in and out
   for (std::size_t i0 = 0; i0 < q.n; i0 += kChunk) {
     const std::size_t nn = std::min(kChunk, q.n - i0);
     const std::uint8_t* act = q.active ? q.active + i0 : nullptr;
     const double* start[3];
-    const bool warm = q.cell && q.xi[0] && q.xi[1] && q.xi[2];
     if (warm)
       for (int a = 0; a < 3; ++a) start[a] = q.xi[a] + i0;
     locator_->findBatch(nn, q.x + i0, q.y + i0, q.z + i0, act, q.cell ? q.cell + i0 : no_hint, warm ? start : nullptr,
                         loc);
     for (std::size_t j = 0; j < nn; ++j)
-      if (!act || act[j]) store(q, i0 + j, loc[j]);
+      if (!act || act[j]) store(q, i0 + j, loc[j], warm);
   }
 }
 
-void MeshFlowField::store(const FlowQuery& q, std::size_t i, const Location& L) const {
+void MeshFlowField::store(const FlowQuery& q, std::size_t i, const Location& L, bool keep_xi) const {
   const UnstructuredMesh& m = *mesh_;
   std::uint8_t flag = kernel::kFlowOk;
   double u = 0, v = 0, w = 0, rho = free_rho_;
@@ -133,7 +133,7 @@ void MeshFlowField::store(const FlowQuery& q, std::size_t i, const Location& L) 
   if (q.rho && m.hasDensity()) q.rho[i] = rho;
   if (q.flag) q.flag[i] = flag;
   if (q.cell) q.cell[i] = L.cell;
-  if (q.cell && q.xi[0] && q.xi[1] && q.xi[2])
+  if (keep_xi)
     for (int a = 0; a < 3; ++a) q.xi[a][i] = L.status == LocateStatus::Inside ? L.xi[a] : std::nan("");
 }
 

@@ -75,7 +75,8 @@ class MeshFlowField final : public kernel::FlowField {
 
  private:
   void init();
-  void store(const kernel::FlowQuery& q, std::size_t i, const Location& L) const;
+  // lane i's answer into q; keep_xi: q carries Newton starts (FlowQuery::xi) to update
+  void store(const kernel::FlowQuery& q, std::size_t i, const Location& L, bool keep_xi) const;
   std::shared_ptr<const UnstructuredMesh> mesh_;
   std::unique_ptr<CellLocator> locator_;
   MeshFlowOptions opt_;

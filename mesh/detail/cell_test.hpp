@@ -197,18 +197,23 @@ inline void testCellNodes(const double (*X)[3], const double* p, CellTest& r, bo
   }
 }
 
-template <CellType T>
-inline void testCellT(const UnstructuredMesh& m, std::int32_t c, const double* p, CellTest& r, bool prefilter) {
-  constexpr int n = elements::Element<T>::kNodes;
+/// The coordinates of cell c's n nodes, from the node records (what point location reads).
+template <int n>
+inline void gatherNodeRecords(const UnstructuredMesh& m, std::int32_t c, double (*X)[3]) {
   const std::int32_t* nd = m.cellNodeSlots(c);
-  const double* rec = m.nodeRecords();
-  double X[n][3];
   for (int k = 0; k < n; ++k) {
-    const double* q = rec + UnstructuredMesh::kRecord * std::ptrdiff_t(nd[k]);
+    const double* q = m.nodeRecords() + UnstructuredMesh::kRecord * std::ptrdiff_t(nd[k]);
     X[k][0] = q[0];
     X[k][1] = q[1];
     X[k][2] = q[2];
   }
+}
+
+template <CellType T>
+inline void testCellT(const UnstructuredMesh& m, std::int32_t c, const double* p, CellTest& r, bool prefilter) {
+  constexpr int n = elements::Element<T>::kNodes;
+  double X[n][3];
+  gatherNodeRecords<n>(m, c, X);
   if constexpr (T != CellType::Tetra && T != CellType::Triangle) {
     if (prefilter && outsideHull<T>(X, p)) {
       r.outcome = CellOutcome::Outside;

@@ -245,11 +245,11 @@ inline void testPacked(const UnstructuredMesh& m, const std::int32_t* cells, con
                        const double* const* start, int lanes, CellTest* r) {
   using E = elements::Element<T>;
   constexpr int n = E::kNodes;
-  const double* rec = m.nodeRecords();
   double pl[3][kPack], xi[3][kPack];
   elements::InverseStatus st[kPack];
   double size[kPack];
   if constexpr (T == CellType::Tetra) {
+    const double* rec = m.nodeRecords();
     double X[4][3][kPack];
     for (int l = 0; l < kPack; ++l) {
       const int src = l < lanes ? l : 0;  // pad with copies of lane 0
@@ -267,10 +267,8 @@ inline void testPacked(const UnstructuredMesh& m, const std::int32_t* cells, con
     for (int l = 0; l < kPack; ++l) {
       const int src = l < lanes ? l : 0;  // pad with copies of lane 0
       newtonStart<T>(start ? start[src] : nullptr, xi0, l);
-      const std::int32_t* nd = m.cellNodeSlots(cells[src]);
       double X[n][3];
-      for (int k = 0; k < n; ++k)
-        for (int a = 0; a < 3; ++a) X[k][a] = rec[UnstructuredMesh::kRecord * std::ptrdiff_t(nd[k]) + a];
+      gatherNodeRecords<n>(m, cells[src], X);
       M.set(l, X);
       for (int a = 0; a < 3; ++a) pl[a][l] = p[src][a] - X[0][a];
     }
@@ -288,10 +286,8 @@ inline void testPacked(const UnstructuredMesh& m, const std::int32_t* cells, con
       if constexpr (T == CellType::Tetra) {
         r[l].face = static_cast<std::int8_t>(f);
       } else {
-        const std::int32_t* nd = m.cellNodeSlots(cells[l]);
         double X[n][3];
-        for (int k = 0; k < n; ++k)
-          for (int a = 0; a < 3; ++a) X[k][a] = rec[UnstructuredMesh::kRecord * std::ptrdiff_t(nd[k]) + a];
+        gatherNodeRecords<n>(m, cells[l], X);
         bool clearly;
         const int g = geometricExitFace<T>(X, p[l], kBoxPad * size[l], &clearly);
         r[l].face = static_cast<std::int8_t>(clearly ? g : f);
