@@ -51,12 +51,14 @@ class CellLocator {
  public:
   /// Which Embree traversal finds the containing cell (both exact; see bench/mesh_bench.cpp).
   enum class BvhQuery : std::uint8_t {
-    PointQuery,   // rtcPointQuery, radius 0: visits every leaf whose box holds the point
-    OccludedRay,  // zero-length rtcOccluded1 whose occlusion callback ends traversal at the first hit
+    PointQuery,   // rtcPointQuery, radius 0: lists every cell whose box holds the point, fetching
+                  // their nodes while it traverses, then tests them in turn
+    OccludedRay,  // zero-length rtcOccluded1 whose occlusion callback tests each cell as it is met
+                  // and ends traversal at the first hit
   };
   struct Options {
-    int max_hops = 64;                       // walk cap before the BVH fallback
-    BvhQuery query = BvhQuery::OccludedRay;  // the faster one on the benchmark mesh
+    int max_hops = 64;                      // walk cap before the BVH fallback
+    BvhQuery query = BvhQuery::PointQuery;  // the faster one on the benchmark mesh (bench/mesh_bench.cpp)
   };
 
   explicit CellLocator(const UnstructuredMesh& mesh);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -105,15 +106,15 @@ void MeshFlowField::store(const FlowQuery& q, std::size_t i, const Location& L, 
     // from the node records, whose lines the locator has just read
     const std::int32_t* nd = m.cellNodeSlots(L.cell);
     const double* rec = m.nodeRecords();
-    rho = 0;
+    // u, v, w, rho sit side by side in a record: one 4-wide multiply-add per node
+    typedef double V4 __attribute__((vector_size(32)));
+    V4 f = {0, 0, 0, 0};
     for (int k = 0; k < L.nodes; ++k) {
-      const double N = L.weights[k];
-      const double* r = rec + UnstructuredMesh::kRecord * std::ptrdiff_t(nd[k]);
-      u += N * r[3];
-      v += N * r[4];
-      w += N * r[5];
-      rho += N * r[6];
+      V4 r;
+      std::memcpy(&r, rec + UnstructuredMesh::kRecord * std::ptrdiff_t(nd[k]) + 3, sizeof r);
+      f += L.weights[k] * r;
     }
+    u = f[0], v = f[1], w = f[2], rho = f[3];
   } else if (L.status == LocateStatus::Outside) {
     if (L.boundary >= 0 && m.isWall(L.boundary)) {
       flag = kernel::kFlowWall;
