@@ -1,7 +1,8 @@
 // Point location and interpolation on a generated mixed mesh (issue 3, "Benchmarks"): ns per
 // locate-and-interpolate query for
 //   (a) the neighbour walk, particles moving along straight lines (step = Arg/100 of a cell),
-//   (b) cold BVH queries, rtcPointQuery (Arg 0) and the zero-length rtcOccluded1 ray (Arg 1),
+//   (b) cold BVH queries, rtcPointQuery (Arg 0) and the zero-length rtcOccluded1 ray (Arg 1), and
+//       the traversal alone, without the cell tests,
 //   (c) brute force over all cells (the thesis' search; a few points per iteration),
 // the 6-DOF kernel's ns per particle-step in the mesh flowfield versus a uniform one, the misses
 // against the brute-force reference (adversarial points, boundary-layer cells of aspect ratio
@@ -104,6 +105,22 @@ void BM_WalkTrajectories(benchmark::State& st) {
 
 // (b) Cold BVH queries at random points, then the interpolation.
 void BM_ColdBvh(benchmark::State& st) { icetraj::bench::coldBvhQueries(st, fixture()); }
+
+// The BVH traversal alone (rtcPointQuery with a callback that only counts the cells whose boxes
+// hold the point) at the same points: the part of (b) that Embree's traversal costs, and the cells
+// it leaves to test per query.
+void BM_BvhTraversalOnly(benchmark::State& st) {
+  const Fixture& f = fixture();
+  const im::CellLocator& loc = f.flow->locator();
+  std::size_t i = 0;
+  double queries = 0, candidates = 0;
+  for (auto _ : st) {
+    candidates += loc.bvhCandidates(f.points[i++ & (f.points.size() - 1)]);
+    queries += 1;
+  }
+  perQuery(st, queries);
+  st.counters["candidates_per_query"] = candidates / queries;
+}
 
 // (c) Brute force: every cell's box, then the exact test where the box holds the point.
 void BM_BruteForce(benchmark::State& st) {
@@ -228,6 +245,7 @@ BENCHMARK(BM_WalkTrajectories)
     ->ArgNames({"step_pct", "stream"})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ColdBvh)->Arg(0)->Arg(1);
+BENCHMARK(BM_BvhTraversalOnly);
 BENCHMARK(BM_BruteForce)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Kernel6Dof)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MissCount)->Iterations(1)->Unit(benchmark::kMillisecond);

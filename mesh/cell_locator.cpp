@@ -388,6 +388,28 @@ Location CellLocator::findBruteForce(const Vec3& p) const {
   return L;
 }
 
+namespace {
+bool countCell(RTCPointQueryFunctionArguments* args) {
+  ++*static_cast<int*>(args->userPtr);
+  return false;
+}
+}  // namespace
+
+int CellLocator::bvhCandidates(const Vec3& p) const {
+  const Impl& I = *impl_;
+  RTCPointQuery pq;
+  pq.x = static_cast<float>(p[0]);
+  pq.y = static_cast<float>(p[1]);
+  pq.z = I.mesh->dimension() == 2 ? 0.0f : static_cast<float>(p[2]);
+  pq.time = 0.0f;
+  pq.radius = 0.0f;
+  RTCPointQueryContext ctx;
+  rtcInitPointQueryContext(&ctx);
+  int count = 0;
+  rtcPointQuery(I.scene, &pq, &ctx, countCell, &count);
+  return count;
+}
+
 std::int32_t CellLocator::nearestCell(const Vec3& p) const {
   const Impl& I = *impl_;
   NearestSearch s;

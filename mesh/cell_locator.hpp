@@ -97,6 +97,9 @@ class CellLocator {
   Location findBvh(const Vec3& p, BvhQuery query) const;
   /// Every cell in turn (bounding-box reject, then the exact test): the reference.
   Location findBruteForce(const Vec3& p) const;
+  /// The number of cells whose BVH boxes hold p: the traversal of findBvh(p, PointQuery) without
+  /// the cell tests (what the BVH alone costs, and how many cells it leaves to test).
+  int bvhCandidates(const Vec3& p) const;
   /// The cell whose node-average centroid is nearest to p (BVH nearest-neighbour query).
   std::int32_t nearestCell(const Vec3& p) const;
   /// The exact test of one cell.

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <thread>
@@ -82,6 +83,32 @@ TEST(CellLocator, BothBvhTraversalsAndBruteForceAgree) {
     expectSame(loc, loc.find(p, -1), c, p, "find vs brute force");
   }
   EXPECT_GT(loc.bvhBytes(), std::size_t(m.cellCount()) * 8);
+}
+
+// The point query lists the cells whose boxes hold the point (up to BvhSearch::kMaxCandidates = 32)
+// and tests them after the traversal; beyond the list it tests them as they come. Nodes of an
+// all-tetrahedron mesh lie in more boxes than that, so both paths are taken.
+TEST(CellLocator, PointQueryAgreesWithBruteForceWhenAPointLiesInManyCellBoxes) {
+  BlockSpec s;
+  s.nx = s.ny = s.nz = 5;
+  s.jitter = 0.15;
+  s.mix = BlockMix::Tetrahedra;
+  const UnstructuredMesh m = buildMesh(blockMesh(s), MeshOptions{{}, "", 1, 1, 1, {}, {}});
+  const CellLocator loc(m);
+  int most = 0, many = 0;
+  for (std::int32_t n = 0; n < m.nodeCount(); ++n) {
+    const Vec3 p = m.node(n);
+    const int k = loc.bvhCandidates(p);
+    most = std::max(most, k);
+    many += k > 32;
+    int holders = 0;
+    for (std::int32_t c = 0; c < m.cellCount(); ++c) holders += loc.testCell(c, p).status == LocateStatus::Inside;
+    ASSERT_GE(holders, 1) << "node " << n;
+    EXPECT_GE(k, holders) << "node " << n;  // every cell that holds the point is a candidate
+    expectSame(loc, loc.findBvh(p, Query::PointQuery), loc.findBruteForce(p), p, "point query at a node");
+  }
+  EXPECT_GT(many, 0) << "most candidates at a node: " << most;
+  EXPECT_EQ(loc.bvhCandidates({2.0, 0.5, 0.5}), 0);  // outside every box
 }
 
 TEST(CellLocator, WalkingAlongStraightPathsNeverLosesAPoint) {
