@@ -2,7 +2,8 @@
 // locate-and-interpolate query for
 //   (a) the neighbour walk, particles moving along straight lines (step = Arg/100 of a cell),
 //   (b) cold BVH queries, rtcPointQuery (Arg 0) and the zero-length rtcOccluded1 ray (Arg 1), and
-//       the traversal alone, without the cell tests,
+//       the traversal alone, without the cell tests (and, for scale, the machine's latency of one
+//       dependent load in buffers of 1 to 256 MiB),
 //   (c) brute force over all cells (the thesis' search; a few points per iteration),
 // the 6-DOF kernel's ns per particle-step in the mesh flowfield versus a uniform one, the misses
 // against the brute-force reference (adversarial points, boundary-layer cells of aspect ratio
@@ -13,6 +14,7 @@
 // One thread. Run: build-mesh/bench/mesh_bench --benchmark_repetitions=3
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <memory>
@@ -120,6 +122,26 @@ void BM_BvhTraversalOnly(benchmark::State& st) {
   }
   perQuery(st, queries);
   st.counters["candidates_per_query"] = candidates / queries;
+}
+
+// The machine's latency of one dependent load at a random line of a buffer of Arg MiB (a random
+// cyclic permutation, chased): the unit a cold query pays per level of the BVH beyond the caches
+// and per step of cell -> node slots -> node records. Not a measure of our code.
+void BM_MemoryLatency(benchmark::State& st) {
+  const std::size_t lines = (std::size_t(st.range(0)) << 20) / 64;
+  std::vector<std::size_t, im::CacheLineAllocator<std::size_t>> next(lines * 8);
+  std::vector<std::size_t> order(lines);
+  for (std::size_t i = 0; i < lines; ++i) order[i] = i;
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(1));
+  for (std::size_t i = 0; i < lines; ++i) next[order[i] * 8] = order[(i + 1) % lines] * 8;
+  std::size_t at = 0;
+  double loads = 0;
+  for (auto _ : st) {
+    for (int k = 0; k < 1000; ++k) at = next[at];
+    loads += 1000;
+  }
+  benchmark::DoNotOptimize(at);
+  st.counters["ns_per_load"] = benchmark::Counter(loads * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 // (c) Brute force: every cell's box, then the exact test where the box holds the point.
@@ -246,6 +268,7 @@ BENCHMARK(BM_WalkTrajectories)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ColdBvh)->Arg(0)->Arg(1);
 BENCHMARK(BM_BvhTraversalOnly);
+BENCHMARK(BM_MemoryLatency)->Arg(1)->Arg(4)->Arg(16)->Arg(256);
 BENCHMARK(BM_BruteForce)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Kernel6Dof)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MissCount)->Iterations(1)->Unit(benchmark::kMillisecond);
