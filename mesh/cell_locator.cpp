@@ -70,7 +70,7 @@ struct BvhSearch {
   CellTest test;
   // rtcPointQuery: the cells whose boxes hold p, in traversal order, tested after the traversal.
   // A cold query waits on memory: its cells' node slots and records are fetched together, while
-  // Embree traverses, instead of one cell after another (measured: 15% less per cold query).
+  // Embree traverses, instead of one cell after another (mesh_bench's cold queries: 10-30% faster).
   static constexpr int kMaxCandidates = 32;
   int candidates = 0;
   std::int32_t candidate[kMaxCandidates];

@@ -107,7 +107,7 @@ void MeshFlowField::store(const FlowQuery& q, std::size_t i, const Location& L, 
     const std::int32_t* nd = m.cellNodeSlots(L.cell);
     const double* rec = m.nodeRecords();
     // u, v, w, rho sit side by side in a record: one 4-wide multiply-add per node
-    typedef double V4 __attribute__((vector_size(32)));
+    using V4 = double __attribute__((vector_size(32)));
     V4 f = {0, 0, 0, 0};
     for (int k = 0; k < L.nodes; ++k) {
       V4 r;
