@@ -63,6 +63,19 @@ inline void perQuery(benchmark::State& st, double queries) {
       benchmark::Counter(queries * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+/// One query per benchmark iteration, query(p) at the fixture's random points in turn, then the
+/// per-query counters.
+template <class Query>
+inline void queryEachPoint(benchmark::State& st, const BlockMeshFixture& f, Query&& query) {
+  std::size_t i = 0;
+  double queries = 0;
+  for (auto _ : st) {
+    query(f.points[i++ & (f.points.size() - 1)]);
+    queries += 1;
+  }
+  perQuery(st, queries);
+}
+
 /// Interpolated velocity at a located point, summed: what MeshFlowField::sample does (from the
 /// node records the locator has just read).
 inline double interpolate(const mesh::UnstructuredMesh& m, const mesh::Location& L) {
@@ -90,17 +103,14 @@ inline void memoryCounters(benchmark::State& st, const BlockMeshFixture& f) {
 inline void coldBvhQueries(benchmark::State& st, const BlockMeshFixture& f) {
   const auto q = st.range(0) == 0 ? mesh::CellLocator::BvhQuery::PointQuery : mesh::CellLocator::BvhQuery::OccludedRay;
   const mesh::CellLocator& loc = f.flow->locator();
-  std::size_t i = 0;
-  double queries = 0, sum = 0;
+  double sum = 0;
   std::int64_t miss = 0;
-  for (auto _ : st) {
-    const mesh::Location L = loc.findBvh(f.points[i++ & (f.points.size() - 1)], q);
+  queryEachPoint(st, f, [&](const mesh::Vec3& p) {
+    const mesh::Location L = loc.findBvh(p, q);
     miss += L.status != mesh::LocateStatus::Inside;
     sum += interpolate(*f.mesh, L);
-    queries += 1;
-  }
+  });
   benchmark::DoNotOptimize(sum);
-  perQuery(st, queries);
   st.counters["misses"] = double(miss);
   st.counters["build_mesh_s"] = f.build_mesh_s;
   st.counters["build_bvh_s"] = f.build_bvh_s;

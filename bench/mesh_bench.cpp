@@ -33,6 +33,7 @@ namespace {
 
 using icetraj::bench::interpolate;
 using icetraj::bench::perQuery;
+using icetraj::bench::queryEachPoint;
 using Fixture = icetraj::bench::BlockMeshFixture;
 
 Fixture& fixture() {
@@ -114,14 +115,9 @@ void BM_ColdBvh(benchmark::State& st) { icetraj::bench::coldBvhQueries(st, fixtu
 void BM_BvhTraversalOnly(benchmark::State& st) {
   const Fixture& f = fixture();
   const im::CellLocator& loc = f.flow->locator();
-  std::size_t i = 0;
-  double queries = 0, candidates = 0;
-  for (auto _ : st) {
-    candidates += loc.bvhCandidates(f.points[i++ & (f.points.size() - 1)]);
-    queries += 1;
-  }
-  perQuery(st, queries);
-  st.counters["candidates_per_query"] = candidates / queries;
+  double candidates = 0;
+  queryEachPoint(st, f, [&](const im::Vec3& p) { candidates += loc.bvhCandidates(p); });
+  st.counters["candidates_per_query"] = candidates / double(st.iterations());
 }
 
 // The machine's latency of one dependent load at a random line of a buffer of Arg MiB (a random
@@ -148,14 +144,9 @@ void BM_MemoryLatency(benchmark::State& st) {
 void BM_BruteForce(benchmark::State& st) {
   const Fixture& f = fixture();
   const im::CellLocator& loc = f.flow->locator();
-  std::size_t i = 0;
-  double queries = 0, sum = 0;
-  for (auto _ : st) {
-    sum += interpolate(*f.mesh, loc.findBruteForce(f.points[i++ & (f.points.size() - 1)]));
-    queries += 1;
-  }
+  double sum = 0;
+  queryEachPoint(st, f, [&](const im::Vec3& p) { sum += interpolate(*f.mesh, loc.findBruteForce(p)); });
   benchmark::DoNotOptimize(sum);
-  perQuery(st, queries);
   st.counters["cells"] = f.mesh->cellCount();
 }
 

@@ -215,17 +215,14 @@ void oursCounters(benchmark::State& st) {
 void BM_VtkFindCell(benchmark::State& st) {
   const Fixture& f = fixture();
   vtkNew<vtkGenericCell> gc;
-  std::size_t i = 0;
-  double queries = 0, sum = 0;
+  double sum = 0;
   std::int64_t miss = 0;
-  for (auto _ : st) {
-    const VtkHit h = vtkLocate(f, f.points[i++ & (f.points.size() - 1)], gc);
+  icetraj::bench::queryEachPoint(st, f, [&](const im::Vec3& p) {
+    const VtkHit h = vtkLocate(f, p, gc);
     miss += h.cell < 0;
     sum += h.u[0] + h.u[1] + h.u[2];
-    queries += 1;
-  }
+  });
   benchmark::DoNotOptimize(sum);
-  perQuery(st, queries);
   st.counters["misses"] = double(miss);
   vtkCounters(st);
 }

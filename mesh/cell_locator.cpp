@@ -135,6 +135,11 @@ bool pointQueryCell(RTCPointQueryFunctionArguments* args) {
   return false;
 }
 
+bool countCell(RTCPointQueryFunctionArguments* args) {
+  ++*static_cast<int*>(args->userPtr);
+  return false;
+}
+
 /// After rtcPointQuery: the listed cells in turn until one holds the point (their node records
 /// requested first, all at once).
 void testCandidates(BvhSearch& s) {
@@ -179,6 +184,19 @@ bool nearestCentroid(RTCPointQueryFunctionArguments* args) {
     return true;
   }
   return false;
+}
+
+/// rtcPointQuery at p (z already 0 in 2D) with the given radius: fn(args) for each cell met.
+void pointQuery(RTCScene scene, const double* p, float radius, RTCPointQueryFunction fn, void* user) {
+  RTCPointQuery pq;
+  pq.x = static_cast<float>(p[0]);
+  pq.y = static_cast<float>(p[1]);
+  pq.z = static_cast<float>(p[2]);
+  pq.time = 0.0f;
+  pq.radius = radius;
+  RTCPointQueryContext ctx;
+  rtcInitPointQueryContext(&ctx);
+  rtcPointQuery(scene, &pq, &ctx, fn, user);
 }
 
 void fillInside(Location& L, std::int32_t c, const CellTest& t) {
@@ -311,15 +329,7 @@ Location CellLocator::findBvh(const Vec3& p, BvhQuery query) const {
   s.p[1] = p[1];
   s.p[2] = I.mesh->dimension() == 2 ? 0.0 : p[2];
   if (query == BvhQuery::PointQuery) {
-    RTCPointQuery pq;
-    pq.x = static_cast<float>(s.p[0]);
-    pq.y = static_cast<float>(s.p[1]);
-    pq.z = static_cast<float>(s.p[2]);
-    pq.time = 0.0f;
-    pq.radius = 0.0f;
-    RTCPointQueryContext ctx;
-    rtcInitPointQueryContext(&ctx);
-    rtcPointQuery(I.scene, &pq, &ctx, pointQueryCell, &s);
+    pointQuery(I.scene, s.p, 0.0f, pointQueryCell, &s);
     testCandidates(s);
   } else {
     RayContext rc;
@@ -388,25 +398,11 @@ Location CellLocator::findBruteForce(const Vec3& p) const {
   return L;
 }
 
-namespace {
-bool countCell(RTCPointQueryFunctionArguments* args) {
-  ++*static_cast<int*>(args->userPtr);
-  return false;
-}
-}  // namespace
-
 int CellLocator::bvhCandidates(const Vec3& p) const {
   const Impl& I = *impl_;
-  RTCPointQuery pq;
-  pq.x = static_cast<float>(p[0]);
-  pq.y = static_cast<float>(p[1]);
-  pq.z = I.mesh->dimension() == 2 ? 0.0f : static_cast<float>(p[2]);
-  pq.time = 0.0f;
-  pq.radius = 0.0f;
-  RTCPointQueryContext ctx;
-  rtcInitPointQueryContext(&ctx);
+  const double q[3] = {p[0], p[1], I.mesh->dimension() == 2 ? 0.0 : p[2]};
   int count = 0;
-  rtcPointQuery(I.scene, &pq, &ctx, countCell, &count);
+  pointQuery(I.scene, q, 0.0f, countCell, &count);
   return count;
 }
 
@@ -417,15 +413,7 @@ std::int32_t CellLocator::nearestCell(const Vec3& p) const {
   s.p[0] = p[0];
   s.p[1] = p[1];
   s.p[2] = I.mesh->dimension() == 2 ? 0.0 : p[2];
-  RTCPointQuery pq;
-  pq.x = static_cast<float>(s.p[0]);
-  pq.y = static_cast<float>(s.p[1]);
-  pq.z = static_cast<float>(s.p[2]);
-  pq.time = 0.0f;
-  pq.radius = std::numeric_limits<float>::infinity();
-  RTCPointQueryContext ctx;
-  rtcInitPointQueryContext(&ctx);
-  rtcPointQuery(I.scene, &pq, &ctx, nearestCentroid, &s);
+  pointQuery(I.scene, s.p, std::numeric_limits<float>::infinity(), nearestCentroid, &s);
   return s.cell;
 }
 
