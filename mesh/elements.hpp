@@ -44,8 +44,9 @@ constexpr int kMaxFaces = 6;
 /// both cells.
 constexpr double kInsideTol = 1e-10;
 /// Newton stops when the parametric step falls below this; quadratic convergence then leaves an
-/// error of order kNewtonTol^2 (relative to the cell size).
-constexpr double kNewtonTol = 1e-9;
+/// error of order kNewtonTol^2 (1e-14 of the cell size, far below kInsideTol). It was 1e-9, which
+/// bought 1e-18 with one more iteration on most queries of a walk.
+constexpr double kNewtonTol = 1e-7;
 /// Bounded iteration count for Newton-Raphson.
 constexpr int kNewtonMaxIter = 16;
 
@@ -483,7 +484,7 @@ struct LocalMap<CellType::Quad> {
 
 /// Newton-Raphson for M(xi) = pl (pl = p - X0) from xi = start: stops when the residual is below
 /// 1e-14 of the cell size or the parametric step below kNewtonTol (quadratic convergence then
-/// leaves ~1e-18); at most kNewtonMaxIter iterations. Far when the first iterate lies farther than
+/// leaves ~1e-14); at most kNewtonMaxIter iterations. Far when the first iterate lies farther than
 /// far_bound (parametric, any coordinate) from start: the point is well outside the cell.
 template <CellType T, class Map>
 inline InverseStatus newtonLocal(const Map& M, const double* pl, const double* start, double* xi, int* iterations,
