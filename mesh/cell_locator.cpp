@@ -283,14 +283,15 @@ Location CellLocator::walk(const Vec3& p, std::int32_t start, int max_hops) cons
   return walkFrom(p, start, max_hops, nullptr);
 }
 
-Location CellLocator::walkFrom(const Vec3& p, std::int32_t start, int max_hops, const detail::CellTest* first) const {
+Location CellLocator::walkFrom(const Vec3& p, std::int32_t start, int max_hops, const detail::CellTest* first,
+                              std::int32_t prev, int hop0) const {
   const UnstructuredMesh& m = *impl_->mesh;
   const double q[3] = {p[0], p[1], m.dimension() == 2 ? 0.0 : p[2]};
   Location L;
-  std::int32_t c = start, prev = -1;
+  std::int32_t c = start;
   CellTest t;
-  for (int hop = 0;; ++hop) {
-    if (hop == 0 && first)
+  for (int hop = hop0;; ++hop) {
+    if (hop == hop0 && first)
       t = *first;  // the packed test's verdict on the start cell
     else
       detail::testCell(m, c, q, t);
@@ -458,17 +459,35 @@ Location CellLocator::find(const Vec3& p, std::int32_t hint, const double* xi_st
       fillInside(L, hint, r[0]);
       return L;
     }
-    return findFrom(p, hint, r[0].face >= 0 ? &r[0] : nullptr);
+    const std::int32_t nb = packedFirstHop(hint, r[0]);
+    if (nb < 0) return findFrom(p, hint, r[0].face >= 0 ? &r[0] : nullptr);
+    testPackedKind(packedKind(*impl_->mesh, nb), *impl_->mesh, &nb, q, nullptr, 1, r);
+    if (r[0].outcome == CellOutcome::Inside) {
+      Location L;
+      fillInside(L, nb, r[0]);
+      L.hops = 1;
+      return L;
+    }
+    return findFrom(p, nb, r[0].face >= 0 ? &r[0] : nullptr, hint, 1);
   }
   return findFrom(p, hint, nullptr);
 }
 
-Location CellLocator::findFrom(const Vec3& p, std::int32_t hint, const detail::CellTest* hint_test) const {
+std::int32_t CellLocator::packedFirstHop(std::int32_t hint, const detail::CellTest& r) const {
+  const UnstructuredMesh& m = *impl_->mesh;
+  if (r.face < 0 || impl_->opt.max_hops < 1) return -1;
+  const std::int32_t nb = m.neighbour(hint, r.face);
+  if (UnstructuredMesh::isBoundary(nb) || packedKind(m, nb) < 0) return -1;
+  return nb;
+}
+
+Location CellLocator::findFrom(const Vec3& p, std::int32_t hint, const detail::CellTest* hint_test,
+                              std::int32_t prev, int hop) const {
   const Impl& I = *impl_;
   const bool has_hint = hint >= 0 && hint < I.mesh->cellCount();
   Location w;
   if (has_hint) {
-    w = walkFrom(p, hint, I.opt.max_hops, hint_test);
+    w = walkFrom(p, hint, I.opt.max_hops, hint_test, prev, hop);
     if (w.status == LocateStatus::Inside) return w;
   }
   Location b = findBvh(p, I.opt.query);
@@ -503,52 +522,71 @@ void CellLocator::findBatch(std::size_t n, const double* x, const double* y, con
                             Location* out) const {
   const UnstructuredMesh& m = *impl_->mesh;
   constexpr std::size_t kChunk = 64;
+  // A chunk's lanes to test in one round, by the packed kind of the cell each tests: the lane, its
+  // cell, and (the first hop's round only) the cell it came from.
+  struct Round {
+    std::uint32_t lane[kPackedKinds][kChunk];
+    std::int32_t cell[kPackedKinds][kChunk], from[kPackedKinds][kChunk];
+    int count[kPackedKinds] = {};
+    void add(int kind, std::uint32_t i, std::int32_t c) { lane[kind][count[kind]] = i, cell[kind][count[kind]++] = c; }
+  };
   for (std::size_t i0 = 0; i0 < n; i0 += kChunk) {
     const std::size_t i1 = std::min(n, i0 + kChunk);
-    // Lanes whose hint cell is 3D are tested kPack at a time, by type; the rest (no hint, 2D) and
-    // every lane the packed test does not find inside take the path of find(), lane by lane (the
-    // walk then starts from the packed verdict on the hint cell where it has one).
-    std::uint32_t bucket[kPackedKinds][kChunk];
-    int count[kPackedKinds] = {};
+    // Round 0: lanes whose hint cell is 3D are tested kPack at a time, by type, from their Newton
+    // starts. Round 1, the walk's first hop: a lane round 0 put outside across an interior face (one
+    // in eight on a walk at 5% of a cell per step) is tested in that neighbour from its centre, as
+    // the scalar walk would. The rest (no hint, 2D) and every lane the rounds do not settle take the
+    // path of find(), lane by lane, the walk resuming from the packed verdict where there is one.
+    Round rounds[2];
     for (std::size_t i = i0; i < i1; ++i) {
       if (active && !active[i]) continue;
       const std::int32_t h = hint ? hint[i] : -1;
       const int kind = packedKind(m, h);
       if (kind >= 0)
-        bucket[kind][count[kind]++] = static_cast<std::uint32_t>(i);
+        rounds[0].add(kind, static_cast<std::uint32_t>(i), h);
       else
         out[i] = findFrom({x[i], y[i], z[i]}, h, nullptr);
     }
-    for (int kind = 0; kind < kPackedKinds; ++kind)
-      for (int k0 = 0; k0 < count[kind]; k0 += detail::kPack) {
-        const int lanes = std::min(detail::kPack, count[kind] - k0);
-        std::int32_t cells[detail::kPack];
-        double p[detail::kPack][3], given[detail::kPack][3];
-        const double* start[detail::kPack];
-        CellTest r[detail::kPack];
-        for (int l = 0; l < lanes; ++l) {
-          const std::uint32_t i = bucket[kind][k0 + l];
-          cells[l] = hint[i];
-          p[l][0] = x[i], p[l][1] = y[i], p[l][2] = z[i];
-          start[l] = nullptr;
-          if (xi_start) {
-            for (int a = 0; a < 3; ++a) given[l][a] = xi_start[a][i];
-            start[l] = given[l];
+    for (int hop = 0; hop < 2; ++hop) {
+      const Round& R = rounds[hop];
+      for (int kind = 0; kind < kPackedKinds; ++kind)
+        for (int k0 = 0; k0 < R.count[kind]; k0 += detail::kPack) {
+          const int lanes = std::min(detail::kPack, R.count[kind] - k0);
+          double p[detail::kPack][3], given[detail::kPack][3];
+          const double* start[detail::kPack];
+          CellTest r[detail::kPack];
+          const std::int32_t* cells = R.cell[kind] + k0;
+          for (int l = 0; l < lanes; ++l) {
+            const std::uint32_t i = R.lane[kind][k0 + l];
+            p[l][0] = x[i], p[l][1] = y[i], p[l][2] = z[i];
+            start[l] = nullptr;
+            if (xi_start && hop == 0) {
+              for (int a = 0; a < 3; ++a) given[l][a] = xi_start[a][i];
+              start[l] = given[l];
+            }
+          }
+          testPackedKind(kind, m, cells, p, start, lanes, r);
+          for (int l = 0; l < lanes; ++l) {
+            const std::uint32_t i = R.lane[kind][k0 + l];
+            if (r[l].outcome == CellOutcome::Inside) {
+              Location& L = out[i];
+              L.hops = hop;
+              L.used_bvh = false;
+              fillInside(L, cells[l], r[l]);
+              continue;
+            }
+            const std::int32_t nb = hop == 0 ? packedFirstHop(cells[l], r[l]) : -1;
+            if (nb >= 0) {
+              const int k = packedKind(m, nb);
+              rounds[1].from[k][rounds[1].count[k]] = cells[l];
+              rounds[1].add(k, i, nb);
+            } else {
+              out[i] = findFrom({p[l][0], p[l][1], p[l][2]}, cells[l], r[l].face >= 0 ? &r[l] : nullptr,
+                                hop == 0 ? -1 : R.from[kind][k0 + l], hop);
+            }
           }
         }
-        testPackedKind(kind, m, cells, p, start, lanes, r);
-        for (int l = 0; l < lanes; ++l) {
-          const std::uint32_t i = bucket[kind][k0 + l];
-          if (r[l].outcome == CellOutcome::Inside) {
-            Location& L = out[i];
-            L.hops = 0;
-            L.used_bvh = false;
-            fillInside(L, cells[l], r[l]);
-          } else {
-            out[i] = findFrom({p[l][0], p[l][1], p[l][2]}, cells[l], r[l].face >= 0 ? &r[l] : nullptr);
-          }
-        }
-      }
+    }
   }
 }
 

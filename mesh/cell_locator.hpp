@@ -84,7 +84,7 @@ class CellLocator {
    * the lanes with active[i] != 0 (active may be null: all), others untouched, where start_i =
    * {xi_start[0][i], xi_start[1][i], xi_start[2][i]} (xi_start null: none). The same answers, bit
    * for bit, as find() lane by lane; faster, because the hint cells of several lanes are tested
-   * together.
+   * together, and then the first cells the walks of the lanes that left them step into.
    */
   void findBatch(std::size_t n, const double* x, const double* y, const double* z, const std::uint8_t* active,
                  const std::int32_t* hint, const double* const* xi_start, Location* out) const;
@@ -111,10 +111,16 @@ class CellLocator {
   std::size_t bvhBytes() const;
 
  private:
-  // find() after the packed hint test; hint_test: its verdict on the hint cell (outside, exit face
-  // known), or null to test the hint cell again
-  Location findFrom(const Vec3& p, std::int32_t hint, const detail::CellTest* hint_test) const;
-  Location walkFrom(const Vec3& p, std::int32_t start, int max_hops, const detail::CellTest* first) const;
+  // find() after the packed tests; hint_test: their verdict on the hint cell (outside, exit face
+  // known), or null to test the hint cell again. prev, hop: where the walk resumes when the hint
+  // is the first hop's cell (the cell it came from, and 1), else -1 and 0.
+  Location findFrom(const Vec3& p, std::int32_t hint, const detail::CellTest* hint_test, std::int32_t prev = -1,
+                    int hop = 0) const;
+  Location walkFrom(const Vec3& p, std::int32_t start, int max_hops, const detail::CellTest* first,
+                    std::int32_t prev = -1, int hop0 = 0) const;
+  // The walk's first hop from a hint cell the packed test put outside: the interior neighbour
+  // across its exit face, or -1 (no face, a boundary face, no hops allowed, or a 2D neighbour).
+  std::int32_t packedFirstHop(std::int32_t hint, const detail::CellTest& r) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -325,6 +325,7 @@ TEST(CellLocator, BatchGivesTheSameBitsAsOneLaneAtATime) {
       ASSERT_EQ(int(L.status), int(out[i].status)) << i;
       ASSERT_EQ(L.cell, out[i].cell) << i;
       EXPECT_EQ(L.boundary, out[i].boundary);
+      EXPECT_EQ(L.hops, out[i].hops) << i;
       for (int k = 0; k < L.nodes; ++k) EXPECT_EQ(L.weights[k], out[i].weights[k]) << i;  // bit for bit
       // The start changes the weights at round-off only, never the cell.
       const Location C = loc.find({x[i], y[i], z[i]}, hint[i]);
@@ -336,6 +337,42 @@ TEST(CellLocator, BatchGivesTheSameBitsAsOneLaneAtATime) {
       EXPECT_GT(started, 200);
     }
   }
+}
+
+// find() tests the hint cell and, when the point left it across an interior face, that face's
+// neighbour in the packed code; the rest of the walk resumes from there. It must be the walk's
+// answer: the same cell after the same number of hops (the weights may differ at round-off, the
+// packed tetrahedron's barycentric coordinates being computed in vector registers).
+TEST(CellLocator, PackedFirstHopIsTheWalksFirstHop) {
+  const UnstructuredMesh m = mixedMesh(10, 0.15);
+  const CellLocator loc(m);
+  std::mt19937_64 rng(77);
+  std::uniform_int_distribution<std::int32_t> cell(0, m.cellCount() - 1);
+  int by_hops[3] = {0, 0, 0};
+  for (int i = 0; i < 20000; ++i) {
+    const std::int32_t c = cell(rng);
+    // a point near c's centroid, pushed about a third of a cell out: inside c, a neighbour, or beyond
+    const std::int32_t* nd = m.cellNodes(c);
+    Vec3 g{0, 0, 0};
+    const int n = m.cellNodeCount(c);
+    for (int k = 0; k < n; ++k) g[0] += m.x()[nd[k]] / n, g[1] += m.y()[nd[k]] / n, g[2] += m.z()[nd[k]] / n;
+    std::normal_distribution<double> G(0.0, 0.03);
+    const Vec3 p{std::clamp(g[0] + G(rng), 0.001, 0.999), std::clamp(g[1] + G(rng), 0.001, 0.999),
+                 std::clamp(g[2] + G(rng), 0.001, 0.999)};
+    const Location f = loc.find(p, c);
+    const Location w = loc.walk(p, c, loc.options().max_hops);
+    ASSERT_EQ(int(w.status), int(LocateStatus::Inside)) << i;
+    ASSERT_EQ(int(f.status), int(LocateStatus::Inside)) << i;
+    EXPECT_EQ(f.cell, w.cell) << i;
+    EXPECT_EQ(f.hops, w.hops) << i;
+    EXPECT_FALSE(f.used_bvh) << i;
+    for (int k = 0; k < f.nodes; ++k) EXPECT_NEAR(f.weights[k], w.weights[k], 1e-12) << i;
+    ++by_hops[std::min(f.hops, 2)];
+  }
+  // every branch is taken: found in the hint, in the first hop's packed test, and further on
+  EXPECT_GT(by_hops[0], 2000);
+  EXPECT_GT(by_hops[1], 2000);
+  EXPECT_GT(by_hops[2], 2000);
 }
 
 }  // namespace
