@@ -2,11 +2,13 @@
 // The hint-cell test for several lanes at once (the maps are elements.hpp's LocalMap, lane-wise:
 // keep the two in step). Newton's loop is latency-bound (each iteration
 // waits for the previous one), so the scalar test uses a fraction of the core; kPack independent
-// lanes iterated together (lanes innermost, so the compiler vectorises) fill it. Same maps, same
+// lanes iterated together, one lane per element of a vector register, fill it. Same maps, same
 // stopping rules and the same inside test as the scalar path (cell_test.hpp): a lane this test
 // does not find inside is handed to the scalar walk, which re-tests the cell exactly as before.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "mesh/detail/cell_test.hpp"
 #include "mesh/elements.hpp"
@@ -16,174 +18,174 @@ namespace icetraj::mesh::detail {
 
 constexpr int kPack = 4;
 
-/// Per-lane forward maps x(xi) - X0 of kPack cells of one type, lanes innermost.
+// kPack lanes in one register: GCC's vector extension (clang has it too). GCC's SLP vectoriser did
+// vectorise the lane loops written out with [kPack] arrays, but with shuffles and much of the
+// per-lane bookkeeping left scalar: 846 instructions for the hexahedron's Newton, 376 this way.
+// Comparisons give lane masks (-1 true, 0 false) and ?: selects lane by lane, so that every lane
+// runs the same instructions.
+using V4 = double __attribute__((vector_size(8 * kPack)));
+using B4 = std::int64_t __attribute__((vector_size(8 * kPack)));
+inline V4 load4(const double* p) {
+  V4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store4(double* p, V4 v) { std::memcpy(p, &v, sizeof v); }
+inline V4 splat4(double x) { return V4{} + x; }
+inline V4 abs4(V4 v) { return v < 0 ? -v : v; }
+inline V4 max4(V4 a, V4 b) { return a > b ? a : b; }
+inline bool any4(B4 m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
+
+/// Per-lane forward maps x(xi) - X0 of kPack cells of one type, lanes in the vector elements.
 template <CellType T>
 struct PackedMap;
 
 template <>
 struct PackedMap<CellType::Hexahedron> {
-  static constexpr int kCoef = 7;
-  double a[kCoef][3][kPack];  // r, s, t, rs, rt, st, rst
-  double size[kPack];
+  V4 a[7][3];  // r, s, t, rs, rt, st, rst
+  V4 size;
   void set(int l, const double (*X)[3]) {
     double sz = 0;
     for (int i = 0; i < 3; ++i) {
-      a[0][i][l] = X[1][i] - X[0][i];
-      a[1][i][l] = X[3][i] - X[0][i];
-      a[2][i][l] = X[4][i] - X[0][i];
+      const double a0 = X[1][i] - X[0][i], a1 = X[3][i] - X[0][i], a2 = X[4][i] - X[0][i];
+      a[0][i][l] = a0;
+      a[1][i][l] = a1;
+      a[2][i][l] = a2;
       a[3][i][l] = X[0][i] - X[1][i] + X[2][i] - X[3][i];
       a[4][i][l] = X[0][i] - X[1][i] - X[4][i] + X[5][i];
       a[5][i][l] = X[0][i] - X[3][i] - X[4][i] + X[7][i];
       a[6][i][l] = -X[0][i] + X[1][i] - X[2][i] + X[3][i] + X[4][i] - X[5][i] + X[6][i] - X[7][i];
-      sz = std::max(sz, std::max(std::fabs(a[0][i][l]), std::max(std::fabs(a[1][i][l]), std::fabs(a[2][i][l]))));
+      sz = std::max(sz, std::max(std::fabs(a0), std::max(std::fabs(a1), std::fabs(a2))));
     }
     size[l] = sz;
   }
-  void eval(const double (*xi)[kPack], double (*x)[kPack], double (*J)[3][kPack]) const {
-    for (int i = 0; i < 3; ++i)
-      for (int l = 0; l < kPack; ++l) {
-        const double r = xi[0][l], s = xi[1][l], t = xi[2][l], rs = r * s, rt = r * t, st = s * t, rst = rs * t;
-        x[i][l] = ((a[0][i][l] * r + a[1][i][l] * s) + (a[2][i][l] * t + a[3][i][l] * rs)) +
-                  ((a[4][i][l] * rt + a[5][i][l] * st) + a[6][i][l] * rst);
-        J[i][0][l] = (a[0][i][l] + a[3][i][l] * s) + (a[4][i][l] * t + a[6][i][l] * st);
-        J[i][1][l] = (a[1][i][l] + a[3][i][l] * r) + (a[5][i][l] * t + a[6][i][l] * rt);
-        J[i][2][l] = (a[2][i][l] + a[4][i][l] * r) + (a[5][i][l] * s + a[6][i][l] * rs);
-      }
+  void eval(const V4* xi, V4* x, V4 (*J)[3]) const {
+    const V4 r = xi[0], s = xi[1], t = xi[2], rs = r * s, rt = r * t, st = s * t, rst = rs * t;
+    for (int i = 0; i < 3; ++i) {
+      x[i] = ((a[0][i] * r + a[1][i] * s) + (a[2][i] * t + a[3][i] * rs)) + ((a[4][i] * rt + a[5][i] * st) + a[6][i] * rst);
+      J[i][0] = (a[0][i] + a[3][i] * s) + (a[4][i] * t + a[6][i] * st);
+      J[i][1] = (a[1][i] + a[3][i] * r) + (a[5][i] * t + a[6][i] * rt);
+      J[i][2] = (a[2][i] + a[4][i] * r) + (a[5][i] * s + a[6][i] * rs);
+    }
   }
 };
 
 template <>
 struct PackedMap<CellType::Wedge> {
-  double a[5][3][kPack];  // r, s, t, rt, st
-  double size[kPack];
+  V4 a[5][3];  // r, s, t, rt, st
+  V4 size;
   void set(int l, const double (*X)[3]) {
     double sz = 0;
     for (int i = 0; i < 3; ++i) {
-      a[0][i][l] = X[2][i] - X[0][i];
-      a[1][i][l] = X[1][i] - X[0][i];
-      a[2][i][l] = X[3][i] - X[0][i];
+      const double a0 = X[2][i] - X[0][i], a1 = X[1][i] - X[0][i], a2 = X[3][i] - X[0][i];
+      a[0][i][l] = a0;
+      a[1][i][l] = a1;
+      a[2][i][l] = a2;
       a[3][i][l] = X[0][i] - X[2][i] - X[3][i] + X[5][i];
       a[4][i][l] = X[0][i] - X[1][i] - X[3][i] + X[4][i];
-      sz = std::max(sz, std::max(std::fabs(a[0][i][l]), std::max(std::fabs(a[1][i][l]), std::fabs(a[2][i][l]))));
+      sz = std::max(sz, std::max(std::fabs(a0), std::max(std::fabs(a1), std::fabs(a2))));
     }
     size[l] = sz;
   }
-  void eval(const double (*xi)[kPack], double (*x)[kPack], double (*J)[3][kPack]) const {
-    for (int i = 0; i < 3; ++i)
-      for (int l = 0; l < kPack; ++l) {
-        const double r = xi[0][l], s = xi[1][l], t = xi[2][l];
-        x[i][l] = (a[0][i][l] * r + a[1][i][l] * s) + (a[2][i][l] * t + (a[3][i][l] * r + a[4][i][l] * s) * t);
-        J[i][0][l] = a[0][i][l] + a[3][i][l] * t;
-        J[i][1][l] = a[1][i][l] + a[4][i][l] * t;
-        J[i][2][l] = a[2][i][l] + a[3][i][l] * r + a[4][i][l] * s;
-      }
+  void eval(const V4* xi, V4* x, V4 (*J)[3]) const {
+    const V4 r = xi[0], s = xi[1], t = xi[2];
+    for (int i = 0; i < 3; ++i) {
+      x[i] = (a[0][i] * r + a[1][i] * s) + (a[2][i] * t + (a[3][i] * r + a[4][i] * s) * t);
+      J[i][0] = a[0][i] + a[3][i] * t;
+      J[i][1] = a[1][i] + a[4][i] * t;
+      J[i][2] = a[2][i] + a[3][i] * r + a[4][i] * s;
+    }
   }
 };
 
 template <>
 struct PackedMap<CellType::Pyramid> {
-  double e1[3][kPack], e3[3][kPack], e4[3][kPack], d[3][kPack], m[3][kPack];
-  double size[kPack];
+  V4 e1[3], e3[3], e4[3], d[3], m[3];
+  V4 size;
   void set(int l, const double (*X)[3]) {
     double sz = 0;
     for (int i = 0; i < 3; ++i) {
-      e1[i][l] = X[1][i] - X[0][i];
-      e3[i][l] = X[3][i] - X[0][i];
-      e4[i][l] = X[4][i] - X[0][i];
+      const double a1 = X[1][i] - X[0][i], a3 = X[3][i] - X[0][i], a4 = X[4][i] - X[0][i];
+      e1[i][l] = a1;
+      e3[i][l] = a3;
+      e4[i][l] = a4;
       d[i][l] = X[0][i] - X[1][i] + X[2][i] - X[3][i];
-      m[i][l] = e4[i][l] - 0.5 * (e1[i][l] + e3[i][l]);
-      sz = std::max(sz, std::max(std::fabs(e1[i][l]), std::max(std::fabs(e3[i][l]), std::fabs(e4[i][l]))));
+      m[i][l] = a4 - 0.5 * (a1 + a3);
+      sz = std::max(sz, std::max(std::fabs(a1), std::max(std::fabs(a3), std::fabs(a4))));
     }
     size[l] = sz;
   }
-  void eval(const double (*xi)[kPack], double (*x)[kPack], double (*J)[3][kPack]) const {
-    double aq[kPack], bq[kPack], g[kPack], gz[kPack], a[kPack], b[kPack];
-    for (int l = 0; l < kPack; ++l) {
-      const double z = xi[2][l];
-      a[l] = xi[0][l] - 0.5 * z;
-      b[l] = xi[1][l] - 0.5 * z;
-      const double q = 1 - z;
-      const double iq = 1.0 / (std::fabs(q) < 1e-12 ? (q < 0 ? -1e-12 : 1e-12) : q);
-      aq[l] = a[l] * iq;
-      bq[l] = b[l] * iq;
-      g[l] = a[l] * bq[l];
-      gz[l] = g[l] * iq - 0.5 * (aq[l] + bq[l]);
+  void eval(const V4* xi, V4* x, V4 (*J)[3]) const {
+    const V4 z = xi[2];
+    const V4 a = xi[0] - 0.5 * z, b = xi[1] - 0.5 * z;
+    const V4 q = 1 - z;
+    const V4 iq = 1.0 / (abs4(q) < 1e-12 ? (q < 0 ? splat4(-1e-12) : splat4(1e-12)) : q);
+    const V4 aq = a * iq, bq = b * iq;
+    const V4 g = a * bq;
+    const V4 gz = g * iq - 0.5 * (aq + bq);
+    for (int i = 0; i < 3; ++i) {
+      x[i] = (a * e1[i] + b * e3[i]) + (z * e4[i] + g * d[i]);
+      J[i][0] = e1[i] + bq * d[i];
+      J[i][1] = e3[i] + aq * d[i];
+      J[i][2] = m[i] + gz * d[i];
     }
-    for (int i = 0; i < 3; ++i)
-      for (int l = 0; l < kPack; ++l) {
-        x[i][l] = (a[l] * e1[i][l] + b[l] * e3[i][l]) + (xi[2][l] * e4[i][l] + g[l] * d[i][l]);
-        J[i][0][l] = e1[i][l] + bq[l] * d[i][l];
-        J[i][1][l] = e3[i][l] + aq[l] * d[i][l];
-        J[i][2][l] = m[i][l] + gz[l] * d[i][l];
-      }
   }
 };
 
 /// Newton for kPack lanes at once: the scalar newtonLocal's rules (residual below 1e-14 of the
 /// cell size, or a step below kNewtonTol; singular Jacobian; divergence) applied per lane. Lanes
 /// keep iterating in lockstep until all have stopped; a stopped lane's xi is no longer updated.
-/// Every loop is over the lanes without branches (selects), so that it vectorises: the per-lane
-/// bookkeeping written with early exits cost as much as the arithmetic.
+/// Every step is a vector operation with per-lane selects, no branch on a lane.
 template <CellType T>
 inline void newtonPacked(const PackedMap<T>& M, const double (*pl)[kPack], const double (*start)[kPack],
                          double (*xi)[kPack], elements::InverseStatus* st) {
   using elements::InverseStatus;
   // Lane state: 0 running, else the InverseStatus it stopped with (as a double: one vector type).
   constexpr double kRunning = 0, kConverged = 1, kSingular = 2, kFar = 3, kDiverged = 4;
-  double state[kPack];
-  for (int l = 0; l < kPack; ++l) {
-    for (int a = 0; a < 3; ++a) xi[a][l] = start[a][l];
-    state[l] = kRunning;
-  }
+  const V4 P[3] = {load4(pl[0]), load4(pl[1]), load4(pl[2])};
+  V4 X[3] = {load4(start[0]), load4(start[1]), load4(start[2])};
+  V4 state = splat4(kRunning);
+  const V4 res_tol = 1e-14 * M.size;
   for (int it = 1; it <= elements::kNewtonMaxIter; ++it) {
-    double x[3][kPack], J[3][3][kPack], r[3][kPack], dxi[3][kPack], ok[kPack];
-    M.eval(xi, x, J);
-    for (int a = 0; a < 3; ++a)
-      for (int l = 0; l < kPack; ++l) r[a][l] = pl[a][l] - x[a][l];
-    for (int l = 0; l < kPack; ++l) {
-      // solve3 lane-wise (cofactors), without branches
-      const double c00 = J[1][1][l] * J[2][2][l] - J[1][2][l] * J[2][1][l];
-      const double c01 = J[1][2][l] * J[2][0][l] - J[1][0][l] * J[2][2][l];
-      const double c02 = J[1][0][l] * J[2][1][l] - J[1][1][l] * J[2][0][l];
-      const double c10 = J[0][2][l] * J[2][1][l] - J[0][1][l] * J[2][2][l];
-      const double c11 = J[0][0][l] * J[2][2][l] - J[0][2][l] * J[2][0][l];
-      const double c12 = J[0][1][l] * J[2][0][l] - J[0][0][l] * J[2][1][l];
-      const double c20 = J[0][1][l] * J[1][2][l] - J[0][2][l] * J[1][1][l];
-      const double c21 = J[0][2][l] * J[1][0][l] - J[0][0][l] * J[1][2][l];
-      const double c22 = J[0][0][l] * J[1][1][l] - J[0][1][l] * J[1][0][l];
-      const double det = J[0][0][l] * c00 + J[0][1][l] * c01 + J[0][2][l] * c02;
-      const double n0 = J[0][0][l] * J[0][0][l] + J[1][0][l] * J[1][0][l] + J[2][0][l] * J[2][0][l];
-      const double n1 = J[0][1][l] * J[0][1][l] + J[1][1][l] * J[1][1][l] + J[2][1][l] * J[2][1][l];
-      const double n2 = J[0][2][l] * J[0][2][l] + J[1][2][l] * J[1][2][l] + J[2][2][l] * J[2][2][l];
-      ok[l] = det * det > 1e-28 * n0 * n1 * n2 ? 1.0 : 0.0;
-      const double inv = 1.0 / det;
-      dxi[0][l] = (c00 * r[0][l] + c10 * r[1][l] + c20 * r[2][l]) * inv;
-      dxi[1][l] = (c01 * r[0][l] + c11 * r[1][l] + c21 * r[2][l]) * inv;
-      dxi[2][l] = (c02 * r[0][l] + c12 * r[1][l] + c22 * r[2][l]) * inv;
-    }
-    double running = 0;
-    for (int l = 0; l < kPack; ++l) {
-      // newtonLocal's order: residual small -> converged (xi kept); singular -> stop (xi kept);
-      // else step, then step small -> converged, first step far -> Far, |xi| huge -> diverged.
-      const double res = std::max(std::fabs(r[0][l]), std::max(std::fabs(r[1][l]), std::fabs(r[2][l])));
-      const double step = std::max(std::fabs(dxi[0][l]), std::max(std::fabs(dxi[1][l]), std::fabs(dxi[2][l])));
-      const bool run = state[l] == kRunning;
-      const bool small_res = res <= 1e-14 * M.size[l];
-      const bool singular = ok[l] == 0.0;
-      const bool update = run && !small_res && !singular;
-      for (int a = 0; a < 3; ++a) xi[a][l] = update ? xi[a][l] + dxi[a][l] : xi[a][l];
-      const double sum = std::fabs(xi[0][l]) + std::fabs(xi[1][l]) + std::fabs(xi[2][l]);
-      const double next = small_res                     ? kConverged
-                          : singular                    ? kSingular
-                          : step < elements::kNewtonTol ? kConverged
-                          : (it == 1 && step > kFarStep) ? kFar
-                          : !(sum < 1e3)                ? kDiverged
-                                                        : kRunning;
-      state[l] = run ? next : state[l];
-      running += state[l] == kRunning ? 1.0 : 0.0;
-    }
-    if (running == 0) break;
+    V4 x[3], J[3][3];
+    M.eval(X, x, J);
+    const V4 r[3] = {P[0] - x[0], P[1] - x[1], P[2] - x[2]};
+    // solve3 lane-wise (cofactors)
+    const V4 c00 = J[1][1] * J[2][2] - J[1][2] * J[2][1];
+    const V4 c01 = J[1][2] * J[2][0] - J[1][0] * J[2][2];
+    const V4 c02 = J[1][0] * J[2][1] - J[1][1] * J[2][0];
+    const V4 c10 = J[0][2] * J[2][1] - J[0][1] * J[2][2];
+    const V4 c11 = J[0][0] * J[2][2] - J[0][2] * J[2][0];
+    const V4 c12 = J[0][1] * J[2][0] - J[0][0] * J[2][1];
+    const V4 c20 = J[0][1] * J[1][2] - J[0][2] * J[1][1];
+    const V4 c21 = J[0][2] * J[1][0] - J[0][0] * J[1][2];
+    const V4 c22 = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+    const V4 det = J[0][0] * c00 + J[0][1] * c01 + J[0][2] * c02;
+    const V4 n0 = J[0][0] * J[0][0] + J[1][0] * J[1][0] + J[2][0] * J[2][0];
+    const V4 n1 = J[0][1] * J[0][1] + J[1][1] * J[1][1] + J[2][1] * J[2][1];
+    const V4 n2 = J[0][2] * J[0][2] + J[1][2] * J[1][2] + J[2][2] * J[2][2];
+    const B4 ok = det * det > 1e-28 * n0 * n1 * n2;
+    const V4 inv = 1.0 / det;
+    const V4 dxi[3] = {(c00 * r[0] + c10 * r[1] + c20 * r[2]) * inv, (c01 * r[0] + c11 * r[1] + c21 * r[2]) * inv,
+                       (c02 * r[0] + c12 * r[1] + c22 * r[2]) * inv};
+    // newtonLocal's order: residual small -> converged (xi kept); singular -> stop (xi kept);
+    // else step, then step small -> converged, first step far -> Far, |xi| huge -> diverged.
+    const V4 res = max4(abs4(r[0]), max4(abs4(r[1]), abs4(r[2])));
+    const V4 step = max4(abs4(dxi[0]), max4(abs4(dxi[1]), abs4(dxi[2])));
+    const B4 run = state == kRunning;
+    const B4 small_res = res <= res_tol;
+    const B4 update = run & ~small_res & ok;
+    for (int a = 0; a < 3; ++a) X[a] = update ? X[a] + dxi[a] : X[a];
+    const V4 sum = abs4(X[0]) + abs4(X[1]) + abs4(X[2]);
+    const V4 bounded = sum < 1e3 ? splat4(kRunning) : splat4(kDiverged);
+    const V4 after_step = step < elements::kNewtonTol ? splat4(kConverged)
+                          : it == 1                   ? (step > kFarStep ? splat4(kFar) : bounded)
+                                                      : bounded;
+    const V4 next = small_res ? splat4(kConverged) : ok ? after_step : splat4(kSingular);
+    state = run ? next : state;
+    if (!any4(state == kRunning)) break;
   }
+  for (int a = 0; a < 3; ++a) store4(xi[a], X[a]);
   for (int l = 0; l < kPack; ++l)
     st[l] = state[l] == kConverged  ? InverseStatus::Converged
             : state[l] == kSingular ? InverseStatus::Singular
@@ -195,24 +197,24 @@ inline void newtonPacked(const PackedMap<T>& M, const double (*pl)[kPack], const
 /// formulas). ok[l] is false for a degenerate lane.
 inline void tetBarycentricPacked(const double (*X)[3][kPack], const double (*pl)[kPack], double (*xi)[kPack],
                                  bool* ok) {
-  for (int l = 0; l < kPack; ++l) {
-    double e1[3], e2[3], e3[3], d[3];
-    for (int i = 0; i < 3; ++i) {
-      e1[i] = X[1][i][l] - X[0][i][l];
-      e2[i] = X[2][i][l] - X[0][i][l];
-      e3[i] = X[3][i][l] - X[0][i][l];
-      d[i] = pl[i][l];
-    }
-    const double c23[3] = {e2[1] * e3[2] - e2[2] * e3[1], e2[2] * e3[0] - e2[0] * e3[2], e2[0] * e3[1] - e2[1] * e3[0]};
-    const double c12[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-    const double cd3[3] = {d[1] * e3[2] - d[2] * e3[1], d[2] * e3[0] - d[0] * e3[2], d[0] * e3[1] - d[1] * e3[0]};
-    const double det = e1[0] * c23[0] + e1[1] * c23[1] + e1[2] * c23[2];
-    ok[l] = std::fabs(det) > 0;
-    const double inv = 1.0 / det;
-    xi[0][l] = (d[0] * c23[0] + d[1] * c23[1] + d[2] * c23[2]) * inv;
-    xi[1][l] = (e1[0] * cd3[0] + e1[1] * cd3[1] + e1[2] * cd3[2]) * inv;
-    xi[2][l] = (d[0] * c12[0] + d[1] * c12[1] + d[2] * c12[2]) * inv;
+  V4 e1[3], e2[3], e3[3], d[3];
+  for (int i = 0; i < 3; ++i) {
+    const V4 x0 = load4(X[0][i]);
+    e1[i] = load4(X[1][i]) - x0;
+    e2[i] = load4(X[2][i]) - x0;
+    e3[i] = load4(X[3][i]) - x0;
+    d[i] = load4(pl[i]);
   }
+  const V4 c23[3] = {e2[1] * e3[2] - e2[2] * e3[1], e2[2] * e3[0] - e2[0] * e3[2], e2[0] * e3[1] - e2[1] * e3[0]};
+  const V4 c12[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+  const V4 cd3[3] = {d[1] * e3[2] - d[2] * e3[1], d[2] * e3[0] - d[0] * e3[2], d[0] * e3[1] - d[1] * e3[0]};
+  const V4 det = e1[0] * c23[0] + e1[1] * c23[1] + e1[2] * c23[2];
+  const B4 good = abs4(det) > 0;
+  const V4 inv = 1.0 / det;
+  store4(xi[0], (d[0] * c23[0] + d[1] * c23[1] + d[2] * c23[2]) * inv);
+  store4(xi[1], (e1[0] * cd3[0] + e1[1] * cd3[1] + e1[2] * cd3[2]) * inv);
+  store4(xi[2], (d[0] * c12[0] + d[1] * c12[1] + d[2] * c12[2]) * inv);
+  for (int l = 0; l < kPack; ++l) ok[l] = good[l] != 0;
 }
 
 /// Where Newton starts for a lane: the given parametric point when it lies in the reference
@@ -239,9 +241,12 @@ inline void newtonStart(const double* given, double (*start)[kPack], int l) {
  * starts (null, or a lane's null: the centre; see newtonStart). xi and the weights depend on the
  * start at round-off, so the verdict can only for a point within round-off of a face (which the
  * cells on both sides then hold).
+ *
+ * Never inlined: find() (one lane) and findBatch() must run the same machine code, or the compiler
+ * may contract multiply-adds differently in each and the two disagree in the last bit.
  */
 template <CellType T>
-inline void testPacked(const UnstructuredMesh& m, const std::int32_t* cells, const double (*p)[3],
+[[gnu::noinline]] void testPacked(const UnstructuredMesh& m, const std::int32_t* cells, const double (*p)[3],
                        const double* const* start, int lanes, CellTest* r) {
   using E = elements::Element<T>;
   constexpr int n = E::kNodes;
