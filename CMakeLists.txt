@@ -26,6 +26,10 @@ find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 # Shared warning and optimisation flags (cf. pbrt_warnings / pbrt_opt).
 add_library(icetraj_warnings INTERFACE)
 target_compile_options(icetraj_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow=local)
+# -Wno-psabi: built without AVX (ICETRAJ_NATIVE_ARCH=OFF), GCC and clang note that functions taking
+# or returning 4-wide vectors (mesh/detail/packed_test.hpp) pass them differently from an AVX build.
+# Those are inline helpers inside one library, never called across its boundary.
+target_compile_options(icetraj_warnings INTERFACE -Wno-psabi)
 add_library(icetraj_opt INTERFACE)
 # -fno-math-errno lets sqrt vectorise without fast-math (PERFORMANCE.md); -fno-trapping-math lets
 # the vectoriser if-convert guarded divisions (we never trap FP exceptions). Results stay IEEE.
