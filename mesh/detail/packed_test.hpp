@@ -132,6 +132,78 @@ struct PackedMap<CellType::Pyramid> {
   }
 };
 
+/// Element<T>::violation (its value, not the face) and Element<T>::shape for kPack lanes: the same
+/// formulas in the same order (a NaN coordinate, too, gives what the scalar comparisons give).
+template <CellType T>
+struct PackedElement;
+
+template <>
+struct PackedElement<CellType::Tetra> {
+  static V4 violation(const V4* x) {
+    V4 v = -x[1];
+    v = max4(x[0] + x[1] + x[2] - 1, v);
+    v = max4(-x[0], v);
+    return max4(-x[2], v);
+  }
+  static void shape(const V4* x, V4* N) {
+    N[0] = 1 - x[0] - x[1] - x[2];
+    N[1] = x[0];
+    N[2] = x[1];
+    N[3] = x[2];
+  }
+};
+
+template <>
+struct PackedElement<CellType::Hexahedron> {
+  static V4 violation(const V4* x) {
+    V4 v = -x[0];
+    const V4 w[5] = {x[0] - 1, -x[1], x[1] - 1, -x[2], x[2] - 1};
+    for (int i = 0; i < 5; ++i) v = max4(w[i], v);
+    return v;
+  }
+  static void shape(const V4* x, V4* N) {
+    const V4 r = x[0], s = x[1], t = x[2], rm = 1 - r, sm = 1 - s, tm = 1 - t;
+    N[0] = rm * sm * tm, N[1] = r * sm * tm, N[2] = r * s * tm, N[3] = rm * s * tm;
+    N[4] = rm * sm * t, N[5] = r * sm * t, N[6] = r * s * t, N[7] = rm * s * t;
+  }
+};
+
+template <>
+struct PackedElement<CellType::Wedge> {
+  static V4 violation(const V4* x) {
+    V4 v = -x[2];
+    const V4 w[4] = {x[2] - 1, -x[0], x[0] + x[1] - 1, -x[1]};
+    for (int i = 0; i < 4; ++i) v = max4(w[i], v);
+    return v;
+  }
+  static void shape(const V4* x, V4* N) {
+    const V4 r = x[0], s = x[1], t = x[2], l = 1 - r - s, tm = 1 - t;
+    N[0] = l * tm, N[1] = s * tm, N[2] = r * tm, N[3] = l * t, N[4] = s * t, N[5] = r * t;
+  }
+};
+
+template <>
+struct PackedElement<CellType::Pyramid> {
+  static V4 violation(const V4* x) {
+    const V4 a = x[0] - 0.5 * x[2], b = x[1] - 0.5 * x[2], q = 1 - x[2];
+    V4 v = -x[2];
+    const V4 w[4] = {-b, a - q, b - q, -a};
+    for (int i = 0; i < 4; ++i) v = max4(w[i], v);
+    return v;
+  }
+  static void shape(const V4* x, V4* N) {
+    const V4 a = x[0] - 0.5 * x[2], b = x[1] - 0.5 * x[2], q0 = 1 - x[2];
+    const V4 q = abs4(q0) < 1e-12 ? (q0 < 0 ? splat4(-1e-12) : splat4(1e-12)) : q0;  // Element's safeQ
+    const V4 g = a * b / q;
+    const B4 apex = abs4(1 - x[2]) < 1e-12;
+    N[0] = apex ? V4{} : q - a - b + g;
+    N[1] = apex ? V4{} : a - g;
+    N[2] = apex ? V4{} : g;
+    N[3] = apex ? V4{} : b - g;
+    N[4] = apex ? splat4(1) : x[2];
+  }
+};
+
 /// Newton for kPack lanes at once: the scalar newtonLocal's rules (residual below 1e-14 of the
 /// cell size, or a step below kNewtonTol; singular Jacobian; divergence) applied per lane. Lanes
 /// keep iterating in lockstep until all have stopped; a stopped lane's xi is no longer updated.
@@ -280,13 +352,19 @@ template <CellType T>
     newtonPacked<T>(M, pl, xi0, xi, st);
     for (int l = 0; l < kPack; ++l) size[l] = M.size[l];
   }
+  // The inside test and the weights of every lane at once; the exit face only for a lane outside.
+  const V4 xi4[3] = {load4(xi[0]), load4(xi[1]), load4(xi[2])};
+  const V4 violation = PackedElement<T>::violation(xi4);
+  V4 N[n];
+  PackedElement<T>::shape(xi4, N);
   for (int l = 0; l < lanes; ++l) {
     r[l].outcome = CellOutcome::Outside;
     r[l].face = -1;
     if (st[l] != elements::InverseStatus::Converged) continue;
     const double x3[3] = {xi[0][l], xi[1][l], xi[2][l]};
-    int f;
-    if (E::violation(x3, &f) > elements::kInsideTol) {
+    if (violation[l] > elements::kInsideTol) {
+      int f;
+      E::violation(x3, &f);
       // Outside: the exit face as testCellNodes chooses it after a converged inverse map.
       if constexpr (T == CellType::Tetra) {
         r[l].face = static_cast<std::int8_t>(f);
@@ -302,7 +380,7 @@ template <CellType T>
     r[l].outcome = CellOutcome::Inside;
     r[l].nodes = n;
     for (int a = 0; a < 3; ++a) r[l].xi[a] = x3[a];
-    E::shape(x3, r[l].N);
+    for (int k = 0; k < n; ++k) r[l].N[k] = N[k][l];
   }
 }
 
