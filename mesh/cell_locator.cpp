@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 
@@ -205,7 +206,10 @@ void fillInside(Location& L, std::int32_t c, const CellTest& t) {
   L.boundary = -1;
   L.nodes = t.nodes;
   for (int a = 0; a < 3; ++a) L.xi[a] = t.xi[a];
-  for (int k = 0; k < t.nodes; ++k) L.weights[k] = t.N[k];
+  // all kMaxNodes weights (0 past t.nodes): a fixed-size copy is two vector moves, where a loop to
+  // t.nodes became a call to memcpy
+  static_assert(sizeof L.weights == sizeof t.N);
+  std::memcpy(L.weights, t.N, sizeof t.N);
 }
 
 }  // namespace

@@ -32,7 +32,7 @@ struct Location {
   int boundary = -1;
   int nodes = 0;          // Inside: number of weights (the cell's node count)
   double xi[3];           // Inside: parametric coordinates (elements.hpp conventions); else unset
-  double weights[8];      // Inside: shape function values at xi, in the cell's node order; else unset
+  double weights[8];      // Inside: shape function values at xi, in the cell's node order, then 0; else unset
   int hops = 0;           // cells the walk visited beyond the hint
   bool used_bvh = false;  // the BVH was queried
 };

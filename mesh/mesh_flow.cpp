@@ -106,10 +106,12 @@ void MeshFlowField::store(const FlowQuery& q, std::size_t i, const Location& L, 
     // from the node records, whose lines the locator has just read
     const std::int32_t* nd = m.cellNodeSlots(L.cell);
     const double* rec = m.nodeRecords();
-    // u, v, w, rho sit side by side in a record: one 4-wide multiply-add per node
+    // u, v, w, rho sit side by side in a record: one 4-wide multiply-add per node, over all 8 node
+    // slots (the weights past L.nodes are 0, the unused slots repeat node 0): a fixed count the
+    // compiler unrolls, whatever the cell type
     using V4 = double __attribute__((vector_size(32)));
     V4 f = {0, 0, 0, 0};
-    for (int k = 0; k < L.nodes; ++k) {
+    for (int k = 0; k < UnstructuredMesh::kMaxCellNodes; ++k) {
       V4 r;
       std::memcpy(&r, rec + UnstructuredMesh::kRecord * std::ptrdiff_t(nd[k]) + 3, sizeof r);
       f += L.weights[k] * r;

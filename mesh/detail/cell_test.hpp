@@ -25,8 +25,15 @@ struct CellTest {
   std::int8_t face = -1;  // Outside: the local face to step across
   std::int8_t nodes = 0;  // Inside: number of weights
   double xi[3] = {0, 0, 0};
-  double N[elements::kMaxNodes];  // Inside: shape function values (interpolation weights)
+  double N[elements::kMaxNodes];  // Inside: shape function values (interpolation weights), 0 past nodes
 };
+
+/// Zeros for the weights past a cell's n nodes: an interpolation may then run over all kMaxNodes
+/// slots of a cell (the unused slots repeat node 0), with no loop bound that depends on the type.
+template <int n>
+inline void padWeights(double* N) {
+  for (int k = n; k < elements::kMaxNodes; ++k) N[k] = 0;
+}
 
 /// Bounding boxes are padded by this fraction of the cell's extent; it covers the inside tolerance.
 constexpr double kBoxPad = 1e-8;
@@ -146,6 +153,7 @@ inline void testCellNodes(const double (*X)[3], const double* p, CellTest& r, bo
       r.outcome = CellOutcome::Inside;
       r.nodes = n;
       E::shape(r.xi, r.N);
+      padWeights<n>(r.N);
     } else {
       r.outcome = CellOutcome::Outside;
       r.face = static_cast<std::int8_t>(f);
@@ -168,6 +176,7 @@ inline void testCellNodes(const double (*X)[3], const double* p, CellTest& r, bo
         r.outcome = CellOutcome::Inside;
         r.nodes = n;
         E::shape(r.xi, r.N);
+        padWeights<n>(r.N);
       }
       return st;
     };

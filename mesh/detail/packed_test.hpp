@@ -381,6 +381,7 @@ template <CellType T>
     r[l].nodes = n;
     for (int a = 0; a < 3; ++a) r[l].xi[a] = x3[a];
     for (int k = 0; k < n; ++k) r[l].N[k] = N[k][l];
+    padWeights<n>(r[l].N);
   }
 }
 
