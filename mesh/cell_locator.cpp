@@ -451,30 +451,11 @@ void testPackedKind(int kind, const UnstructuredMesh& m, const std::int32_t* cel
 }  // namespace
 
 Location CellLocator::find(const Vec3& p, std::int32_t hint, const double* xi_start) const {
-  // The hint test runs through the packed code (one lane) so that find() and findBatch() give
-  // the same bits.
-  const int kind = packedKind(*impl_->mesh, hint);
-  if (kind >= 0) {
-    const double q[1][3] = {{p[0], p[1], p[2]}};
-    CellTest r[1];
-    testPackedKind(kind, *impl_->mesh, &hint, q, &xi_start, 1, r);
-    if (r[0].outcome == CellOutcome::Inside) {
-      Location L;
-      fillInside(L, hint, r[0]);
-      return L;
-    }
-    const std::int32_t nb = packedFirstHop(hint, r[0]);
-    if (nb < 0) return findFrom(p, hint, r[0].face >= 0 ? &r[0] : nullptr);
-    testPackedKind(packedKind(*impl_->mesh, nb), *impl_->mesh, &nb, q, nullptr, 1, r);
-    if (r[0].outcome == CellOutcome::Inside) {
-      Location L;
-      fillInside(L, nb, r[0]);
-      L.hops = 1;
-      return L;
-    }
-    return findFrom(p, nb, r[0].face >= 0 ? &r[0] : nullptr, hint, 1);
-  }
-  return findFrom(p, hint, nullptr);
+  // One lane of findBatch: the two give the same bits by construction.
+  const double* start[3] = {xi_start, xi_start + 1, xi_start + 2};
+  Location L;
+  findBatch(1, &p[0], &p[1], &p[2], nullptr, &hint, xi_start ? start : nullptr, &L);
+  return L;
 }
 
 std::int32_t CellLocator::packedFirstHop(std::int32_t hint, const detail::CellTest& r) const {

@@ -130,29 +130,34 @@ InverseResult inverseMap(CellType t, const double (*X)[3], const double* p);
 
 namespace detail {
 
-/// Solve the 3x3 system J d = r by cofactors. Returns false when J is singular relative to the
-/// lengths of its columns.
-inline bool solve3(const double (*J)[3], const double* r, double* d) {
-  const double c00 = J[1][1] * J[2][2] - J[1][2] * J[2][1];
-  const double c01 = J[1][2] * J[2][0] - J[1][0] * J[2][2];
-  const double c02 = J[1][0] * J[2][1] - J[1][1] * J[2][0];
-  const double det = J[0][0] * c00 + J[0][1] * c01 + J[0][2] * c02;
-  const double n0 = J[0][0] * J[0][0] + J[1][0] * J[1][0] + J[2][0] * J[2][0];
-  const double n1 = J[0][1] * J[0][1] + J[1][1] * J[1][1] + J[2][1] * J[2][1];
-  const double n2 = J[0][2] * J[0][2] + J[1][2] * J[1][2] + J[2][2] * J[2][2];
-  if (!(det * det > 1e-28 * n0 * n1 * n2)) return false;
-  const double inv = 1.0 / det;
-  const double c10 = J[0][2] * J[2][1] - J[0][1] * J[2][2];
-  const double c11 = J[0][0] * J[2][2] - J[0][2] * J[2][0];
-  const double c12 = J[0][1] * J[2][0] - J[0][0] * J[2][1];
-  const double c20 = J[0][1] * J[1][2] - J[0][2] * J[1][1];
-  const double c21 = J[0][2] * J[1][0] - J[0][0] * J[1][2];
-  const double c22 = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+/// J d = r for a 3x3 J by cofactors, for one double or for a vector of lanes (S is double, or
+/// mesh/detail/packed_test.hpp's V4): d, and whether J is regular relative to the lengths of its
+/// columns (a bool, or a lane mask). d is not meaningful where J is singular.
+template <class S>
+inline auto solve3Cofactors(const S (*J)[3], const S* r, S* d) {
+  const S c00 = J[1][1] * J[2][2] - J[1][2] * J[2][1];
+  const S c01 = J[1][2] * J[2][0] - J[1][0] * J[2][2];
+  const S c02 = J[1][0] * J[2][1] - J[1][1] * J[2][0];
+  const S c10 = J[0][2] * J[2][1] - J[0][1] * J[2][2];
+  const S c11 = J[0][0] * J[2][2] - J[0][2] * J[2][0];
+  const S c12 = J[0][1] * J[2][0] - J[0][0] * J[2][1];
+  const S c20 = J[0][1] * J[1][2] - J[0][2] * J[1][1];
+  const S c21 = J[0][2] * J[1][0] - J[0][0] * J[1][2];
+  const S c22 = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+  const S det = J[0][0] * c00 + J[0][1] * c01 + J[0][2] * c02;
+  const S n0 = J[0][0] * J[0][0] + J[1][0] * J[1][0] + J[2][0] * J[2][0];
+  const S n1 = J[0][1] * J[0][1] + J[1][1] * J[1][1] + J[2][1] * J[2][1];
+  const S n2 = J[0][2] * J[0][2] + J[1][2] * J[1][2] + J[2][2] * J[2][2];
+  const S inv = 1.0 / det;
   d[0] = (c00 * r[0] + c10 * r[1] + c20 * r[2]) * inv;
   d[1] = (c01 * r[0] + c11 * r[1] + c21 * r[2]) * inv;
   d[2] = (c02 * r[0] + c12 * r[1] + c22 * r[2]) * inv;
-  return true;
+  return det * det > 1e-28 * n0 * n1 * n2;
 }
+
+/// Solve the 3x3 system J d = r by cofactors. Returns false when J is singular relative to the
+/// lengths of its columns.
+inline bool solve3(const double (*J)[3], const double* r, double* d) { return solve3Cofactors(J, r, d); }
 
 inline bool solve2(const double (*J)[3], const double* r, double* d) {
   const double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];

@@ -222,24 +222,8 @@ inline void newtonPacked(const PackedMap<T>& M, const double (*pl)[kPack], const
     V4 x[3], J[3][3];
     M.eval(X, x, J);
     const V4 r[3] = {P[0] - x[0], P[1] - x[1], P[2] - x[2]};
-    // solve3 lane-wise (cofactors)
-    const V4 c00 = J[1][1] * J[2][2] - J[1][2] * J[2][1];
-    const V4 c01 = J[1][2] * J[2][0] - J[1][0] * J[2][2];
-    const V4 c02 = J[1][0] * J[2][1] - J[1][1] * J[2][0];
-    const V4 c10 = J[0][2] * J[2][1] - J[0][1] * J[2][2];
-    const V4 c11 = J[0][0] * J[2][2] - J[0][2] * J[2][0];
-    const V4 c12 = J[0][1] * J[2][0] - J[0][0] * J[2][1];
-    const V4 c20 = J[0][1] * J[1][2] - J[0][2] * J[1][1];
-    const V4 c21 = J[0][2] * J[1][0] - J[0][0] * J[1][2];
-    const V4 c22 = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-    const V4 det = J[0][0] * c00 + J[0][1] * c01 + J[0][2] * c02;
-    const V4 n0 = J[0][0] * J[0][0] + J[1][0] * J[1][0] + J[2][0] * J[2][0];
-    const V4 n1 = J[0][1] * J[0][1] + J[1][1] * J[1][1] + J[2][1] * J[2][1];
-    const V4 n2 = J[0][2] * J[0][2] + J[1][2] * J[1][2] + J[2][2] * J[2][2];
-    const B4 ok = det * det > 1e-28 * n0 * n1 * n2;
-    const V4 inv = 1.0 / det;
-    const V4 dxi[3] = {(c00 * r[0] + c10 * r[1] + c20 * r[2]) * inv, (c01 * r[0] + c11 * r[1] + c21 * r[2]) * inv,
-                       (c02 * r[0] + c12 * r[1] + c22 * r[2]) * inv};
+    V4 dxi[3];
+    const B4 ok = elements::detail::solve3Cofactors(J, r, dxi);
     // newtonLocal's order: residual small -> converged (xi kept); singular -> stop (xi kept);
     // else step, then step small -> converged, first step far -> Far, |xi| huge -> diverged.
     const V4 res = max4(abs4(r[0]), max4(abs4(r[1]), abs4(r[2])));
