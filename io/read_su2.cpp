@@ -114,10 +114,21 @@ mesh::RawMesh Su2Reader::read() {
   bool have_elem = false;
   std::string_view line, key, value;
   std::size_t at = 0;
+  // Line of each section's keyword: a second NDIME, NELEM, NPOIN or NMARK would append to (or redefine) the
+  // first one's data, so it is an error naming both lines.
+  constexpr std::size_t kUnseen = std::size_t(-1);
+  std::size_t ndime_at = kUnseen, nelem_at = kUnseen, npoin_at = kUnseen, nmark_at = kUnseen;
+  auto once = [&](std::size_t& first_at, std::string_view kw) {
+    if (first_at != kUnseen)
+      t_.failAt(at, std::string(kw) + "= given a second time (first on line " + std::to_string(t_.lineOf(first_at)) +
+                        "; a single-zone SU2 mesh has one)");
+    first_at = at;
+  };
   while (nextLine(line, at)) {
     if (!keyValue(line, key, value))
       t_.failAt(at, "expected a keyword such as NDIME=, NELEM=, NPOIN= or NMARK=, got " + detail::quoteToken(line));
     if (key == "NDIME") {
+      once(ndime_at, key);
       ndime = int(countOf(value, at, key));
       if (ndime != 2 && ndime != 3) t_.failAt(at, "expected NDIME= 2 or 3, got " + detail::quoteToken(value));
     } else if (key == "NZONE") {
@@ -125,6 +136,7 @@ mesh::RawMesh Su2Reader::read() {
     } else if (key == "IZONE") {
       // Single zone: nothing to do.
     } else if (key == "NELEM") {
+      once(nelem_at, key);
       const std::int64_t n = countOf(value, at, key);
       detail::checkMeshMemory(t_, at, std::int64_t(raw.points.size() / 3), n);
       for (std::int64_t i = 0; i < n; ++i) {
@@ -136,6 +148,7 @@ mesh::RawMesh Su2Reader::read() {
       elem_at_.clear();
       have_elem = true;
     } else if (key == "NPOIN") {
+      once(npoin_at, key);
       npoin_ = countOf(value, at, key);
       if (ndime == 0) t_.failAt(at, "NPOIN= before NDIME= (expected the dimension first)");
       detail::checkMeshMemory(t_, at, npoin_, std::int64_t(cells.size()));
@@ -152,6 +165,7 @@ mesh::RawMesh Su2Reader::read() {
         t_.pos = save;
       }
     } else if (key == "NMARK") {
+      once(nmark_at, key);
       const std::int64_t nm = countOf(value, at, key);
       for (std::int64_t m = 0; m < nm; ++m) {
         if (!nextLine(line, at) || !keyValue(line, key, value) || key != "MARKER_TAG")

@@ -787,6 +787,20 @@ TEST(BrokenSu2, MeshAndRestart) {
     EXPECT_CONTAINS(inputErrorOf([&] { readSu2(p); }),
                     p + ":172: expected coordinate 3 of point 0 (a finite number), got '-nan'");
   }
+  {
+    // A second NELEM used to append its elements while the line table kept only the second section's, so a
+    // bad node index in the second section read past that table (found by fuzz_su2).
+    const std::string p = t.write("twice.su2",
+                                  "NDIME= 2\nNELEM= 1\n5 0 1 2 0\nNELEM= 1\n5 0 1 9 1\nNPOIN= 3\n0 0\n1 0\n0 1\n");
+    EXPECT_CONTAINS(inputErrorOf([&] { readSu2(p); }),
+                    p + ":4: NELEM= given a second time (first on line 2; a single-zone SU2 mesh has one)");
+    const std::string text = src + src.substr(src.find("NPOIN="));
+    const std::string q = t.write("npoin_twice.su2", text);
+    const auto second = std::ptrdiff_t(text.rfind("NPOIN="));
+    EXPECT_CONTAINS(inputErrorOf([&] { readSu2(q); }),
+                    q + ":" + std::to_string(1 + std::count(text.begin(), text.begin() + second, '\n')) +
+                        ": NPOIN= given a second time (first on line " + std::to_string(lineOf(text, "NPOIN=")) + ";");
+  }
   const std::string csv = readText(dataFile("mixed.csv"));
   {
     // The restart of another mesh: its coordinates do not match.
