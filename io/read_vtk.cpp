@@ -215,13 +215,26 @@ mesh::RawMesh VtkReader::read() {
   t_.restOfLine();
 
   bool have_types = false;
+  // Where POINTS, CELLS and CELL_TYPES began: a dataset has one of each (a second one would silently
+  // replace the first, whose counts the attributes may have been checked against).
+  constexpr std::size_t kUnseen = std::size_t(-1);
+  std::size_t points_at = kUnseen, cells_at = kUnseen, types_at = kUnseen;
+  auto once = [&](std::size_t& first_at) {
+    if (first_at != kUnseen)
+      t_.failAt(at, std::string(kw) + " given a second time (first on line " + std::to_string(t_.lineOf(first_at)) +
+                        "; an unstructured grid has one)");
+    first_at = at;
+  };
   while (!t_.atEnd()) {
     kw = t_.token(&at);
     if (kw == "POINTS") {
+      once(points_at);
       readPoints();
     } else if (kw == "CELLS") {
+      once(cells_at);
       readCells();
     } else if (kw == "CELL_TYPES") {
+      once(types_at);
       readCellTypes();
       have_types = true;
     } else if (kw == "POINT_DATA" || kw == "CELL_DATA") {

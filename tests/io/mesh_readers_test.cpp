@@ -657,6 +657,15 @@ TEST(BrokenVtk, AsciiLegacy) {
     const std::string p = t.write("kind.vtk", replaced(src, "UNSTRUCTURED_GRID", "STRUCTURED_POINTS"));
     EXPECT_CONTAINS(inputErrorOf([&] { readVtk(p); }), p + ":4: expected DATASET UNSTRUCTURED_GRID");
   }
+  {
+    // A second CELL_TYPES (or POINTS, CELLS) would replace the first one: an error naming both lines.
+    const std::size_t a = src.find("CELL_TYPES"), b = src.find("CELL_DATA");
+    const std::string text = src.substr(0, b) + src.substr(a, b - a) + src.substr(b);
+    const std::string p = t.write("types_twice.vtk", text);
+    EXPECT_CONTAINS(inputErrorOf([&] { readVtk(p); }),
+                    p + ":" + std::to_string(1 + std::count(text.begin(), text.begin() + std::ptrdiff_t(text.rfind("CELL_TYPES")), '\n')) +
+                        ": CELL_TYPES given a second time (first on line 148; an unstructured grid has one)");
+  }
 }
 
 TEST(BrokenVtk, BinaryLegacyTruncated) {
