@@ -114,11 +114,14 @@ CGNS_ENUMT(ElementType_t) cgnsTypeOf(CellType t) {
   return CGNS_ENUMV(ElementTypeNull);
 }
 
-std::string typeProblem(int t) {
+std::string typeProblem(std::int64_t t) {
   if (t == CGNS_ENUMV(NGON_n) || t == CGNS_ENUMV(NFACE_n))
     return "polyhedral NGON_n/NFACE_n sections are not read (export cells as elements)";
   if (t == CGNS_ENUMV(NODE)) return {};
-  return "CGNS element type " + std::to_string(t) + " (" + std::string(ElementTypeName[t]) +
+  // t may come straight from a MIXED section's data: name it only when it is a CGNS type
+  const bool known = t >= 0 && t < std::int64_t(NofValidElementTypes);
+  if (!known) return "element type " + std::to_string(t) + " is not a CGNS element type";
+  return "CGNS element type " + std::to_string(t) + " (" + std::string(ElementTypeName[std::size_t(t)]) +
          ") is not read: linear TRI_3, QUAD_4, TETRA_4, PYRA_5, PENTA_6, HEXA_8, BAR_2 and MIXED only";
 }
 
@@ -167,7 +170,9 @@ ZoneData CgnsReader::zone(int B, int Z, int cell_dim, int phys_dim, const std::s
   const int fn = file_.fn();
   ZoneData zd;
   char name[64] = {};
-  cgsize_t size[3] = {0, 0, 0};
+  // cg_zone_read writes 3 x IndexDimension sizes: 3 for an unstructured zone, up to 9 for a
+  // structured one, which is refused after its name is known.
+  cgsize_t size[9] = {};
   CGNS_ENUMT(ZoneType_t) ztype;
   check(cg_zone_type(fn, B, Z, &ztype), base, "cg_zone_type");
   check(cg_zone_read(fn, B, Z, name, size), base, "cg_zone_read");
@@ -231,7 +236,10 @@ ZoneData CgnsReader::zone(int B, int Z, int cell_dim, int phys_dim, const std::s
       if (mixed) {
         p = std::size_t(off[std::size_t(i)]);
         if (p >= e.size()) failAt(where, "element " + std::to_string(number) + ": MIXED data ends early");
-        et = static_cast<CGNS_ENUMT(ElementType_t)>(e[p++]);
+        const std::int64_t t = e[p++];  // from the file: a valid enum value only once checked
+        if (t < 0 || t >= std::int64_t(NofValidElementTypes))
+          failAt(where, "element " + std::to_string(number) + ": " + typeProblem(t));
+        et = static_cast<CGNS_ENUMT(ElementType_t)>(t);
       }
       if (!cellTypeOf(et, ct)) {
         const std::string prob = typeProblem(int(et));
@@ -295,7 +303,10 @@ ZoneData CgnsReader::zone(int B, int Z, int cell_dim, int phys_dim, const std::s
   }
   // Boundary conditions.
   std::map<std::int64_t, std::size_t> elem_of;  // CGNS element number -> elems index
-  for (std::size_t i = 0; i < zd.elems.size(); ++i) elem_of[zd.elems[i].number] = i;
+  for (std::size_t i = 0; i < zd.elems.size(); ++i)
+    if (!elem_of.emplace(zd.elems[i].number, i).second)  // two sections' ranges overlap: two cells, one number
+      failAt(zd.where, "element number " + std::to_string(zd.elems[i].number) +
+                           " is in two element sections (expected disjoint ElementRanges)");
   int nbocos = 0;
   if (cg_nbocos(fn, B, Z, &nbocos) != CG_OK) nbocos = 0;
   for (int BC = 1; BC <= nbocos; ++BC) {
@@ -322,6 +333,12 @@ ZoneData CgnsReader::zone(int B, int Z, int cell_dim, int phys_dim, const std::s
     if (range) {
       if (npnts != 2) failAt(where, "expected a range of 2 values, got " + std::to_string(npnts));
       if (pts[1] < pts[0]) failAt(where, "empty range " + std::to_string(pts[0]) + ".." + std::to_string(pts[1]));
+      // Checked before it is expanded: a corrupt range must not become billions of ids.
+      const std::int64_t hi = elements ? (elem_of.empty() ? 0 : elem_of.rbegin()->first) : std::int64_t(zd.nvertex);
+      if (pts[0] < 1 || pts[1] > hi)
+        failAt(where, std::string(elements ? "element" : "vertex") + " range " + std::to_string(pts[0]) + ".." +
+                          std::to_string(pts[1]) + " is outside the zone's " + (elements ? "elements" : "vertices") + " 1.." +
+                          std::to_string(hi));
       for (std::int64_t i = pts[0]; i <= pts[1]; ++i) ids.push_back(i);
     } else {
       ids.assign(pts.begin(), pts.begin() + npnts);

@@ -3,6 +3,7 @@
 // wedge (0,2,1,3,5,4), as gmsh's own VTK and SU2 exporters write it (and as vtkCellValidator
 // wants it: VTK's face (0,1,2) faces away from (3,4,5)).
 #include <cmath>
+#include <map>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -82,7 +83,8 @@ int absTag(std::int64_t v) { return int(std::min<std::int64_t>(v < 0 ? -v : v, I
 class TagMap {
  public:
   void reserve(std::int64_t min_tag, std::int64_t max_tag, std::int64_t count) {
-    dense_ = max_tag >= min_tag && max_tag - min_tag <= 4 * count + 1024 && min_tag >= 0;
+    // min_tag >= 0 first: only then can max_tag - min_tag not overflow (2.2 tags are unbounded)
+    dense_ = min_tag >= 0 && max_tag >= min_tag && max_tag - min_tag <= 4 * count + 1024;
     if (dense_) {
       base_ = min_tag;
       v_.assign(std::size_t(max_tag - min_tag + 1), -1);
@@ -117,7 +119,8 @@ struct Element {
   int physical;  // 2.2: the physical tag (0: none); 4.1: unused
   CellType type;
   std::int64_t tag;
-  std::size_t at;  // position in the file, for messages
+  std::size_t at;       // position in the file, for messages
+  bool repeat = false;  // 2.2: the tag was listed before (once per physical group)
 };
 
 struct DataSet {
@@ -325,10 +328,12 @@ void GmshReader::elements41() {
   if (!have_nodes_) t_.failAt(t_.pos, "$Elements before $Nodes (expected the nodes first)");
   const std::int64_t blocks = sizeT("the number of element blocks");
   const std::int64_t n = sizeT("the number of elements");
-  sizeT("the smallest element tag");
-  sizeT("the largest element tag");
+  const std::int64_t min_tag = sizeT("the smallest element tag");
+  const std::int64_t max_tag = sizeT("the largest element tag");
   detail::checkMeshMemory(t_, t_.pos, std::int64_t(points_.size() / 3), n, binary_);
   detail::checkCountFits(t_, t_.pos, n, binary_ ? 16 : 4, "elements", binary_);
+  TagMap seen;  // 4.1 lists each element once: a repeated tag is a second, coincident element
+  seen.reserve(min_tag, max_tag, n);
   elements_.reserve(std::size_t(n));
   conn_.reserve(std::size_t(4 * n));
   conn_off_.reserve(std::size_t(n + 1));
@@ -348,6 +353,7 @@ void GmshReader::elements41() {
     for (std::int64_t i = 0; i < m; ++i) {
       const std::size_t at = mark();
       const std::int64_t tag = sizeT("an element tag");
+      if (!seen.add(tag, done + i)) failAt(at, "element tag " + std::to_string(tag) + " appears twice");
       std::int64_t v[8];
       for (int k = 0; k < nn; ++k) {
         const std::size_t vat = mark();
@@ -428,10 +434,10 @@ void GmshReader::elements22() {
       if (v[k] < 0) t_.failAt(vat, "element " + std::to_string(tag) + ": node tag " + std::to_string(nt) + " is not in $Nodes");
     }
     if (ct == CellType::Wedge) std::swap(v[1], v[2]), std::swap(v[4], v[5]);
-    // 2.2 repeats an element once per physical group: mesh cells once, faces in every group.
+    // 2.2 repeats an element once per physical group: mesh cells once (assemble(), which knows
+    // the mesh's dimension), faces in every group.
     const bool repeat = !seen.add(tag, i);
-    if (repeat && mesh::cellDimension(ct) == 3) continue;
-    elements_.push_back({mesh::cellDimension(ct), elementary, phys, ct, tag, at});
+    elements_.push_back({mesh::cellDimension(ct), elementary, phys, ct, tag, at, repeat});
     conn_.insert(conn_.end(), v, v + nn);
     conn_off_.push_back(std::int64_t(conn_.size()));
   }
@@ -510,12 +516,21 @@ void GmshReader::data(bool nodes) {
 
 mesh::RawMesh GmshReader::read() {
   bool have_format = false;
+  std::map<std::string, std::size_t> section_at;  // where each once-only section began
   while (!t_.atEnd()) {
     std::size_t at = 0;
     std::string_view tok = t_.token(&at);
     if (tok.empty() || tok[0] != '$') t_.failAt(at, "expected a section such as $Nodes, got " + detail::quoteToken(tok));
     const std::string name(tok.substr(1));
     t_.restOfLine();
+    // Sections that a file has once: a second $Nodes or $Elements would be appended to (or
+    // renumber) the first; a second $MeshFormat could switch the format mid-file.
+    if (name == "MeshFormat" || name == "PhysicalNames" || name == "Entities" || name == "Nodes" || name == "Elements") {
+      auto [it, fresh] = section_at.emplace(name, at);
+      if (!fresh)
+        t_.failAt(at, "$" + name + " given a second time (first on line " + std::to_string(t_.lineOf(it->second)) +
+                          "; a mesh file has one)");
+    }
     if (name == "MeshFormat") {
       meshFormat();
       have_format = true;
@@ -561,6 +576,7 @@ void GmshReader::assemble(mesh::RawMesh& raw) {
     const Element& e = elements_[i];
     const std::int64_t* v = conn_.data() + conn_off_[i];
     if (e.dim == dim) {
+      if (e.repeat) continue;  // the same cell in another physical group
       all.add(e.type, v);
       labels.push_back(0);
       ids.push_back(e.tag);

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <new>
 #include <sstream>
 
 #include "io/mesh_readers.hpp"
@@ -20,7 +21,8 @@ namespace icetraj::io {
 namespace fs = std::filesystem;
 using mesh::CellType;
 
-mesh::RawMesh readMeshFile(const std::string& path, const ReadOptions& options) {
+namespace {
+mesh::RawMesh readByExtension(const std::string& path, const ReadOptions& options) {
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   mesh::RawMesh raw;
@@ -53,6 +55,18 @@ mesh::RawMesh readMeshFile(const std::string& path, const ReadOptions& options) 
   }
   return raw;
 }
+}  // namespace
+
+mesh::RawMesh readMeshFile(const std::string& path, const ReadOptions& options) {
+  try {
+    return readByExtension(path, options);
+  } catch (const std::bad_alloc&) {
+    // The readers check the counts against the memory before they allocate (meshMemoryProblem),
+    // but a process limit (ulimit -v) below the machine's memory can still refuse an allocation.
+    throw InputError(path + ": out of memory while reading it (its counts need more memory than this process may use: " +
+                     "check the file, raise the process's memory limit, or set ICETRAJ_MEMORY_LIMIT to that limit)");
+  }
+}
 
 namespace detail {
 
@@ -78,10 +92,12 @@ double meshMemoryLimit() {
   return limit;
 }
 
-std::string meshMemoryProblem(std::int64_t nodes, std::int64_t cells) {
+std::string meshMemoryProblem(std::int64_t nodes, std::int64_t cells, double field_values) {
   constexpr double kBytesPerNode = 160, kBytesPerCell = 400;
+  constexpr double kBytesPerFieldValue = 24;  // the reader's copy, the merged field, and the mesh's
   const double need = kBytesPerNode * double(std::max<std::int64_t>(nodes, 0)) +
-                      kBytesPerCell * double(std::max<std::int64_t>(cells, 0));
+                      kBytesPerCell * double(std::max<std::int64_t>(cells, 0)) +
+                      kBytesPerFieldValue * std::max(field_values, 0.0);
   const double have = meshMemoryLimit();
   if (need <= have) return {};
   auto gib = [](double b) {
@@ -92,8 +108,10 @@ std::string meshMemoryProblem(std::int64_t nodes, std::int64_t cells) {
     std::snprintf(buf, sizeof buf, u ? "%.1f %s" : "%.0f %s", b, kUnits[u]);
     return std::string(buf);
   };
+  char values[64] = "";
+  if (field_values > 0) std::snprintf(values, sizeof values, " with %.3g field values", field_values);
   return "the mesh is too large for this machine: " + std::to_string(nodes) + " nodes and " + std::to_string(cells) +
-         " cells need about " + gib(need) + " of memory, and " + gib(have) +
+         " cells" + values + " need about " + gib(need) + " of memory, and " + gib(have) +
          " are available (physical memory, cgroup limit or ICETRAJ_MEMORY_LIMIT): refine less, or run on a larger machine";
 }
 

@@ -339,6 +339,8 @@ bool isRecordKeyword(const std::string& u) {
 void TecplotReader::variables() {
   Token eq = lex();
   if (eq.kind != Tok::Eq) t_.failAt(eq.at, "expected '=' after VARIABLES, got " + detail::quoteToken(eq.text));
+  // One list per file: a second one would be appended to the first, misnumbering every variable.
+  if (!vars_.empty()) t_.failAt(eq.at, "VARIABLES given a second time (a file has one list of variables)");
   for (;;) {
     Token k = peek();
     if (k.kind == Tok::String) {
@@ -522,9 +524,22 @@ void TecplotReader::zone() {
   for (std::size_t v = 0; v < nv; ++v)
     if (z.cell_centred[v] && !z.block) t_.failAt(z.at, "zone '" + z.title + "': cell-centred variables need DATAPACKING=BLOCK");
   repeat_left_ = 0;
+  if (z.connectivity_from) {
+    // Checked here, before anything is sized by E: the shared node numbers index this zone's nodes.
+    const Zone& src = zones_[std::size_t(z.connectivity_from - 1)];
+    if (src.kind != z.kind || src.elements != z.elements || src.nodes != z.nodes)
+      t_.failAt(z.at, "zone '" + z.title + "': CONNECTIVITYSHAREZONE with zone '" + src.title +
+                          "' of another type, node count or element count (N=" + std::to_string(src.nodes) +
+                          ", E=" + std::to_string(src.elements) + " there)");
+  } else if (z.elements > 0 && z.nodes == 0) {
+    t_.failAt(z.at, "zone '" + z.title + "': E=" + std::to_string(z.elements) + " elements but N=0 nodes");
+  }
   // Corrupt counts are errors, not huge allocations ("n*value" repeats can shorten the data, not
-  // the connectivity).
-  detail::checkMeshMemory(t_, z.at, z.nodes, z.connectivity_from ? 0 : z.elements);
+  // the connectivity, and a short file can claim many variables).
+  double values = 0;
+  for (std::size_t v = 0; v < nv; ++v)
+    if (!z.share_from[v] && !z.passive[v]) values += double(z.cell_centred[v] ? z.elements : z.nodes);
+  detail::checkMeshMemory(t_, z.at, z.nodes, z.connectivity_from ? 0 : z.elements, false, values);
   detail::checkCountFits(t_, t_.pos, z.nodes, 1, "nodes of zone '" + z.title + "'");
   if (!z.connectivity_from)
     detail::checkCountFits(t_, t_.pos, z.elements, 2.0 * zoneNodes(z.kind), "elements of zone '" + z.title + "'");
@@ -560,7 +575,7 @@ void TecplotReader::zone() {
               return "zone '" + z.title + "': node " + std::to_string(k + 1) + " of element " + std::to_string(e + 1) + " of " +
                      std::to_string(z.elements);
             },
-            1, std::max<std::int64_t>(z.nodes, 1));
+            1, z.nodes);
         z.conn[std::size_t(e * nn + k)] = v;
       }
     }
@@ -652,11 +667,8 @@ void TecplotReader::assemble(mesh::RawMesh& raw) {
                               "', which has another size");
         z.values[v] = src.values[v];
       }
-    if (z.connectivity_from) {
+    if (z.connectivity_from) {  // same type and counts: checked in zone()
       const Zone& src = zones_[std::size_t(z.connectivity_from - 1)];
-      if (src.kind != z.kind || src.elements != z.elements)
-        t_.failAt(z.at,
-                  "zone '" + z.title + "': CONNECTIVITYSHAREZONE with zone '" + src.title + "' of another type or element count");
       z.conn = src.conn;
       z.elem_at = src.elem_at;
     }

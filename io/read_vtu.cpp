@@ -383,13 +383,26 @@ void VtuReader::scan() {
         std::size_t lt = t_.data().find('<', tag.end);
         a.text_end = lt == std::string_view::npos ? t_.size() : lt;
       }
+      // One array per name in a piece: a second one would replace, or be appended to, the first.
+      auto once = [&](const std::vector<ArrayRef>& seen, const char* where) {
+        for (const ArrayRef& b : seen)
+          if (b.name == a.name)
+            t_.failAt(tag.begin, std::string(where) + " DataArray '" + a.name + "' given a second time in the Piece (first on line " +
+                                     std::to_string(t_.lineOf(b.tag_at)) + ")");
+      };
       if (parent == "Points") {
-        if (!piece->has_points) piece->pts = a;
+        if (piece->has_points)
+          t_.failAt(tag.begin, "a second Points DataArray in the Piece (first on line " +
+                                   std::to_string(t_.lineOf(piece->pts.tag_at)) + ")");
+        piece->pts = a;
         piece->has_points = true;
       } else if (parent == "Cells") {
+        once(piece->cell_arrays, "Cells");
         piece->cell_arrays.push_back(a);
       } else if (scalarSize(a.type) != 0) {  // String arrays and the like are not fields
-        (parent == "PointData" ? piece->point_data : piece->cell_data).push_back(a);
+        std::vector<ArrayRef>& list = parent == "PointData" ? piece->point_data : piece->cell_data;
+        once(list, parent == "PointData" ? "PointData" : "CellData");
+        list.push_back(a);
       }
     }
     if (!tag.self_closing) stack.push_back(tag.name);
@@ -433,11 +446,16 @@ std::string VtuReader::bytesOf(const ArrayRef& a, const std::string& what, std::
   if (blocks > t_.size()) truncated(blocks * std::uint64_t(hs));
   std::vector<std::uint64_t> csize(blocks);
   for (auto& c : csize) c = header("compressed block size");
-  const std::uint64_t total = blocks == 0 ? 0 : (blocks - 1) * block_size + (last == 0 ? block_size : last);
-  // zlib expands at most ~1032 times: a larger claim is a corrupt header.
-  if (total > 1100 * std::uint64_t(t_.size()) + 4096) {
-    const std::string msg =
-        what + ": the zlib header claims " + std::to_string(total) + " bytes, more than the file can hold (corrupt header)";
+  // zlib expands at most ~1032 times: a larger claim is a corrupt header. Each term is checked
+  // before the product, which could otherwise wrap around 2^64 to a small total.
+  const std::uint64_t limit = 1100 * std::uint64_t(t_.size()) + 4096;
+  const std::uint64_t tail = last == 0 ? block_size : last;
+  const bool too_big = block_size > limit || tail > limit || (blocks > 1 && block_size > (limit - tail) / (blocks - 1));
+  const std::uint64_t total = too_big || blocks == 0 ? 0 : (blocks - 1) * block_size + tail;
+  if (too_big || total > limit) {
+    const std::string msg = what + ": the zlib header claims " + std::to_string(blocks) + " blocks of " +
+                            std::to_string(block_size) + " bytes (the last " + std::to_string(last) +
+                            "), more than the file can hold (corrupt header)";
     if (inline_binary) t_.failAt(a.tag_at, msg);
     t_.failByteAt(begin, msg);
   }
@@ -541,7 +559,18 @@ std::vector<std::int64_t> VtuReader::ints(const ArrayRef& a, std::int64_t expect
     if (bytes.size() % std::size_t(sz) != 0)
       failArray(a, what + ": " + std::to_string(bytes.size()) + " bytes is not a whole number of " + a.type + " values");
     v.resize(bytes.size() / std::size_t(sz));
-    for (std::size_t i = 0; i < v.size(); ++i) v[i] = valueAt<std::int64_t>(bytes.data() + i * std::size_t(sz), a.type, big_);
+    if (a.type == "Float32" || a.type == "Float64") {
+      // Integers stored as floating point (VTK allows it): each must be a whole number that an
+      // int64 holds, not truncated or converted out of range.
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const double d = valueAt<double>(bytes.data() + i * std::size_t(sz), a.type, big_);
+        if (!(std::fabs(d) <= 9007199254740992.0) || d != std::floor(d))
+          failArray(a, what + ": value " + std::to_string(i) + " is " + detail::numberText(d) + ", expected an integer");
+        v[i] = std::int64_t(d);
+      }
+    } else {
+      for (std::size_t i = 0; i < v.size(); ++i) v[i] = valueAt<std::int64_t>(bytes.data() + i * std::size_t(sz), a.type, big_);
+    }
   }
   if (expected >= 0 && std::int64_t(v.size()) != expected)
     failArray(a, what + ": expected " + std::to_string(expected) + " values, got " + std::to_string(v.size()));
@@ -595,7 +624,10 @@ mesh::RawMesh VtuReader::read() {
                                " out of range (expected 0.." + std::to_string(p.points - 1) + ")");
         v += node_base;
       }
-      const std::string err = detail::addVtkCell(all, keep, int(ty[std::size_t(k)]), c.data() + prev, e - prev);
+      const std::int64_t type = ty[std::size_t(k)];
+      if (type < 0 || type > 255)  // VTK cell types are one byte; int() would wrap 2^32 + 10 to a tetrahedron
+        failArray(*types, "cell " + std::to_string(k) + in + ": type " + std::to_string(type) + " is not a VTK cell type");
+      const std::string err = detail::addVtkCell(all, keep, int(type), c.data() + prev, e - prev);
       if (!err.empty()) failArray(*types, "cell " + std::to_string(k) + in + ": " + err);
       prev = e;
     }
@@ -634,7 +666,13 @@ mesh::RawMesh VtuReader::read() {
   for (const char* nm : {"CellEntityIds", "gmsh:physical", "patchID", "patchId"}) {
     auto it = cell_fields.find(nm);
     if (it != cell_fields.end() && it->second.components == 1) {
-      for (double v : it->second.values) labels.push_back(std::int64_t(v));
+      for (std::size_t k = 0; k < it->second.values.size(); ++k) {
+        const double v = it->second.values[k];
+        if (!(std::fabs(v) <= 2147483647.0) || v != std::floor(v))  // a label, not a value to truncate or overflow
+          t_.failAt(pieces_.front().at, std::string("CellData '") + nm + "': value " + std::to_string(k) + " is " +
+                                            detail::numberText(v) + ", expected an integer boundary label");
+        labels.push_back(std::int64_t(v));
+      }
       break;
     }
   }

@@ -39,6 +39,14 @@ bool parseInt(std::string_view s, std::int64_t& v);
 /// Text of `s` shortened for a message: 'abc' or 'abcdefgh...' .
 std::string quoteToken(std::string_view s);
 
+/// A number for a message: the shortest text that reads back to v ("3.9", "1e+300", "nan").
+inline std::string numberText(double v) {
+  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
 /// A file held in memory, read token by token; positions turn into line numbers only for messages.
 class Text {
  public:
@@ -145,11 +153,14 @@ double meshMemoryLimit();
 /// known yet) fits in meshMemoryLimit(), counting what reading, checking and locating in it take
 /// (about 160 bytes per node and 400 per cell); else the message that refuses it. Checked before
 /// anything is allocated for the counts, so that a mesh too large for the machine is an error,
-/// not an out-of-memory kill.
-std::string meshMemoryProblem(std::int64_t nodes, std::int64_t cells);
+/// not an out-of-memory kill. `field_values`: where a reader knows it, the number of field values
+/// the file holds (24 bytes each: a file may have many variables, and count*value repeats make
+/// them cheap in the file but not in memory).
+std::string meshMemoryProblem(std::int64_t nodes, std::int64_t cells, double field_values = 0);
 
-inline void checkMeshMemory(const Text& t, std::size_t at, std::int64_t nodes, std::int64_t cells, bool binary = false) {
-  const std::string msg = meshMemoryProblem(nodes, cells);
+inline void checkMeshMemory(const Text& t, std::size_t at, std::int64_t nodes, std::int64_t cells, bool binary = false,
+                            double field_values = 0) {
+  const std::string msg = meshMemoryProblem(nodes, cells, field_values);
   if (msg.empty()) return;
   if (binary) t.failByteAt(at, msg);
   t.failAt(at, msg);

@@ -4,7 +4,8 @@
 #   through icetraj-batch by tests/cli/run_bad.cmake with their "# expect:" lines.
 # - meshes/*: broken mesh files, run through icetraj-probe by run_bad_mesh.cmake; the fragments
 #   each message must contain are in meshes/expect.txt.
-# make_bad_inputs.py wrote them all (and documents what each one breaks).
+# make_bad_inputs.py wrote them all (and documents what each one breaks), the CGNS ones that need
+# libcgns to write through make_bad_cgns.py.
 set(_bad_dir ${CMAKE_CURRENT_SOURCE_DIR})
 file(GLOB _bad_input_cases CONFIGURE_DEPENDS ${_bad_dir}/cases/*.yaml)
 foreach(f ${_bad_input_cases})
@@ -35,6 +36,13 @@ add_test(NAME bad_input_memory_limit
                  -DPOINTS=${_bad_dir}/points.csv "-DEXPECT=box_ascii.vtk:15|too large for this machine|9 nodes and 3 cells need about 2.6 KiB"
                  -P ${_bad_dir}/run_bad_mesh.cmake)
 set_tests_properties(bad_input_memory_limit PROPERTIES LABELS bad_inputs TIMEOUT 60 ENVIRONMENT ICETRAJ_MEMORY_LIMIT=2K)
+# The same for field values: 1000 variables of 100,000 nodes (count*value repeats keep the file at
+# 16 KB) need 2.2 GiB, refused under a 1 GiB limit (the node and cell counts alone would pass).
+add_test(NAME bad_input_memory_limit_fields
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:icetraj-probe> -DFIELD=${_bad_dir}/data/tec_many_variables.dat
+                 -DPOINTS=${_bad_dir}/points.csv "-DEXPECT=tec_many_variables.dat:2|too large for this machine|with 1e+08 field values"
+                 -P ${_bad_dir}/run_bad_mesh.cmake)
+set_tests_properties(bad_input_memory_limit_fields PROPERTIES LABELS bad_inputs TIMEOUT 60 ENVIRONMENT ICETRAJ_MEMORY_LIMIT=1G)
 # Warned about, not refused: a node far faster than the median node speed (mesh/mesh.cpp).
 add_test(NAME bad_input_warn_fast_node
          COMMAND icetraj-probe ${_bad_dir}/warnings/fast_node.vtk --points ${_bad_dir}/points.csv)

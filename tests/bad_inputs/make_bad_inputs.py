@@ -8,6 +8,7 @@ and rewrites them: python3 make_bad_inputs.py
 import os
 import struct
 import sys
+import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "fuzz"))
@@ -106,6 +107,82 @@ with open(os.path.join(HERE, "..", "fuzz", "corpus", "cgns", "box.cgns"), "rb") 
     cg = f.read()
 mesh("cgns_truncated.cgns", cg[:3000], "cgns_truncated.cgns")
 mesh("mesh_unknown_extension.xyz", vtk, "mesh_unknown_extension.xyz", "extension")
+
+# ---- found by a review of the readers (2026-12): each once crashed or gave a wrong mesh ------------
+# A second $Elements (4.1): its elements were appended, two coincident hexahedra.
+mesh('gmsh_elements_twice_v41.msh', '$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$PhysicalNames\n2\n2 1 "inlet"\n3 2 "fluid"\n$EndPhysicalNames\n$Entities\n0 0 1 1\n1 0 0 0 0 1 1 1 1 1 0\n1 0 0 0 1 1 1.5 1 2 1 1\n$EndEntities\n$Nodes\n1 9 1 9\n3 1 0 9\n1\n2\n3\n4\n5\n6\n7\n8\n9\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n0.5 0.5 1.5\n$EndNodes\n$Elements\n1 1 1 1\n3 1 5 1\n1 1 2 3 4 5 6 7 8\n$EndElements\n$Elements\n1 1 1 1\n3 1 5 1\n1 1 2 3 4 5 6 7 8\n$EndElements\n$NodeData\n1\n"U"\n1\n0.0\n3\n0\n3\n9\n1 1 0 0.5\n2 2 0 0.5\n3 2 1 0.5\n4 1 1 0.5\n5 1 0 0.5\n6 2 0 0.5\n7 2 1 0.5\n8 1 1 0.5\n9 1.5 0.5 0.5\n$EndNodeData\n',
+     'gmsh_elements_twice_v41.msh:41', '$Elements given a second time (first on line 36; a mesh file has one)')
+# A second $Nodes (2.2): appended while the tag map restarted, so elements got the first section's coordinates.
+mesh('gmsh_nodes_twice_v22.msh', '$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n9\n1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n5 0 0 1\n6 1 0 1\n7 1 1 1\n8 0 1 1\n9 0.5 0.5 1.5\n$EndNodes\n$Nodes\n9\n11 5 0 0\n12 6 0 0\n13 6 1 0\n14 5 1 0\n15 5 0 1\n16 6 0 1\n17 6 1 1\n18 5 1 1\n19 5.5 0.5 1.5\n$EndNodes\n$Elements\n2\n1 5 2 0 1 11 12 13 14 15 16 17 18\n2 7 2 0 1 15 16 17 18 19\n$EndElements\n$ElementData\n1\n"U"\n1\n0.0\n3\n0\n3\n2\n1 1 2 3\n2 1 2 3\n$EndElementData\n',
+     'gmsh_nodes_twice_v22.msh:16', '$Nodes given a second time (first on line 4; a mesh file has one)')
+# The same in 4.1.
+mesh('gmsh_nodes_twice_v41.msh', '$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 9 1 9\n3 1 0 9\n1\n2\n3\n4\n5\n6\n7\n8\n9\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0 0 1\n1 0 1\n1 1 1\n0 1 1\n0.5 0.5 1.5\n$EndNodes\n$Nodes\n1 9 11 19\n3 1 0 9\n11\n12\n13\n14\n15\n16\n17\n18\n19\n5 0 0\n6 0 0\n6 1 0\n5 1 0\n5 0 1\n6 0 1\n6 1 1\n5 1 1\n5.5 0.5 1.5\n$EndNodes\n$Elements\n1 1 1 1\n3 1 5 1\n1 11 12 13 14 15 16 17 18\n$EndElements\n$ElementData\n1\n"U"\n1\n0.0\n3\n0\n3\n1\n1 1 2 3\n$EndElementData\n',
+     'gmsh_nodes_twice_v41.msh:26', '$Nodes given a second time (first on line 4; a mesh file has one)')
+# CONNECTIVITYSHAREZONE with a zone of more nodes: the shared node numbers indexed past this zone's nodes (heap overflow).
+mesh('tec_connshare_fewer_nodes.dat', 'VARIABLES = "X" "Y" "U" "V"\nZONE T="a" NODES=4 ELEMENTS=2 DATAPACKING=POINT ZONETYPE=FETRIANGLE\n0 0 1 0\n1 0 1 0\n1 1 1 0\n0 1 1 0\n1 2 3\n1 3 4\nZONE T="b" NODES=3 ELEMENTS=2 DATAPACKING=POINT ZONETYPE=FETRIANGLE CONNECTIVITYSHAREZONE=1\n5 0 1 0\n6 0 1 0\n6 1 1 0\n',
+     'tec_connshare_fewer_nodes.dat:9', "zone 'b': CONNECTIVITYSHAREZONE with zone 'a' of another type, node")
+# CONNECTIVITYSHAREZONE with E=2^40 and a cell-centred variable: allocated before E was compared (bad_alloc).
+mesh('tec_connshare_huge_E.dat', 'VARIABLES = "X" "Y" "U" "V" "P"\nZONE T="a" NODES=4 ELEMENTS=2 DATAPACKING=BLOCK ZONETYPE=FETRIANGLE VARLOCATION=([5]=CELLCENTERED)\n0 1 1 0\n0 0 1 1\n1 1 1 1\n0 0 0 0\n7 7\n1 2 3\n1 3 4\nZONE T="b" NODES=4 ELEMENTS=1099511627776 DATAPACKING=BLOCK ZONETYPE=FETRIANGLE CONNECTIVITYSHAREZONE=1 VARLOCATION=([5]=CELLCENTERED)\n0 1 1 0\n0 0 1 1\n1 1 1 1\n0 0 0 0\n1099511627776*7\n',
+     'tec_connshare_huge_E.dat:10', "zone 'b': CONNECTIVITYSHAREZONE with zone 'a' of another type, node")
+# A second VARIABLES= list was appended to the first.
+mesh('tec_variables_twice.dat', 'VARIABLES = "X" "Y"\nVARIABLES = "U" "V"\nZONE T="a" NODES=4 ELEMENTS=2 DATAPACKING=POINT ZONETYPE=FETRIANGLE\n0 0 1 0\n1 0 1 0\n1 1 1 0\n0 1 1 0\n1 2 3\n1 3 4\n',
+     'tec_variables_twice.dat:2', 'VARIABLES given a second time (a file has one list of variables)')
+# A boundary zone with E=1 and N=0: node 1 was accepted and read an empty node table (segfault).
+mesh('tec_zero_nodes.dat', 'VARIABLES = "X" "Y" "U" "V"\nZONE T="fluid" NODES=4 ELEMENTS=2 DATAPACKING=POINT ZONETYPE=FETRIANGLE\n0 0 1 0\n1 0 1 0\n1 1 1 0\n0 1 1 0\n1 2 3\n1 3 4\nZONE T="wall" NODES=0 ELEMENTS=1 DATAPACKING=POINT ZONETYPE=FELINESEG\n1 1\n',
+     'tec_zero_nodes.dat:9', "zone 'wall': E=1 elements but N=0 nodes")
+# The same in a volume zone.
+mesh('tec_zero_nodes_volume.dat', 'VARIABLES = "X" "Y" "U" "V"\nZONE T="fluid" NODES=0 ELEMENTS=1 DATAPACKING=POINT ZONETYPE=FETRIANGLE\n1 1 1\n',
+     'tec_zero_nodes_volume.dat:2', "zone 'fluid': E=1 elements but N=0 nodes")
+# CellEntityIds of 1e300: converted to int64 out of range (undefined behaviour).
+mesh('vtu_cellentityids_huge.vtu', '<?xml version="1.0"?>\n<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">\n<UnstructuredGrid><Piece NumberOfPoints="4" NumberOfCells="1">\n<PointData><DataArray type="Float64" Name="U" NumberOfComponents="3" format="ascii">1 0 0 1 0 0 1 0 0 1 0 0</DataArray></PointData>\n<CellData><DataArray type="Float64" Name="CellEntityIds" format="ascii">1e300</DataArray></CellData>\n<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">0 0 0 1 0 0 0 1 0 0 0 1</DataArray></Points>\n<Cells><DataArray type="Int64" Name="connectivity" format="ascii">0 1 2 3</DataArray>\n<DataArray type="Int64" Name="offsets" format="ascii">4</DataArray>\n<DataArray type="UInt8" Name="types" format="ascii">10</DataArray></Cells>\n</Piece></UnstructuredGrid></VTKFile>\n',
+     'vtu_cellentityids_huge.vtu:3', "CellData 'CellEntityIds': value 0 is 1e+300, expected an integer")
+# Two PointData arrays named U in one piece were concatenated.
+mesh('vtu_dup_pointdata_one_piece.vtu', '<?xml version="1.0"?>\n<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">\n<UnstructuredGrid>\n<Piece NumberOfPoints="4" NumberOfCells="1">\n<PointData>\n<DataArray type="Float64" Name="U" NumberOfComponents="3" format="ascii">1 0 0 1 0 0 1 0 0 1 0 0</DataArray>\n<DataArray type="Float64" Name="U" NumberOfComponents="3" format="ascii">9 9 9 9 9 9 9 9 9 9 9 9</DataArray>\n</PointData>\n<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">0 0 0 1 0 0 0 1 0 0 0 1</DataArray></Points>\n<Cells><DataArray type="Int64" Name="connectivity" format="ascii">0 1 2 3</DataArray>\n<DataArray type="Int64" Name="offsets" format="ascii">4</DataArray>\n<DataArray type="UInt8" Name="types" format="ascii">10</DataArray></Cells>\n</Piece>\n\n</UnstructuredGrid></VTKFile>\n',
+     'vtu_dup_pointdata_one_piece.vtu:7', "PointData DataArray 'U' given a second time in the Piece (first on")
+# The same with two pieces, where the sizes then matched: piece 1 got piece 0's second array.
+mesh('vtu_dup_pointdata_two_pieces.vtu', '<?xml version="1.0"?>\n<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">\n<UnstructuredGrid>\n<Piece NumberOfPoints="4" NumberOfCells="1">\n<PointData>\n<DataArray type="Float64" Name="U" NumberOfComponents="3" format="ascii">1 0 0 1 0 0 1 0 0 1 0 0</DataArray>\n<DataArray type="Float64" Name="U" NumberOfComponents="3" format="ascii">9 9 9 9 9 9 9 9 9 9 9 9</DataArray>\n</PointData>\n<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">0 0 0 1 0 0 0 1 0 0 0 1</DataArray></Points>\n<Cells><DataArray type="Int64" Name="connectivity" format="ascii">0 1 2 3</DataArray>\n<DataArray type="Int64" Name="offsets" format="ascii">4</DataArray>\n<DataArray type="UInt8" Name="types" format="ascii">10</DataArray></Cells>\n</Piece>\n<Piece NumberOfPoints="4" NumberOfCells="1">\n<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">5 0 0 6 0 0 5 1 0 5 0 1</DataArray></Points>\n<Cells><DataArray type="Int64" Name="connectivity" format="ascii">0 1 2 3</DataArray>\n<DataArray type="Int64" Name="offsets" format="ascii">4</DataArray>\n<DataArray type="UInt8" Name="types" format="ascii">10</DataArray></Cells>\n</Piece>\n</UnstructuredGrid></VTKFile>\n',
+     'vtu_dup_pointdata_two_pieces.vtu:7', "PointData DataArray 'U' given a second time in the Piece (first on")
+# Float64 connectivity of 1e300: converted to int64 out of range (undefined behaviour).
+mesh('vtu_float_connectivity.vtu', '<?xml version="1.0"?>\n<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">\n<UnstructuredGrid><Piece NumberOfPoints="4" NumberOfCells="1">\n<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">0 0 0 1 0 0 0 1 0 0 0 1</DataArray></Points>\n<Cells><DataArray type="Float64" Name="connectivity" format="binary">IAAAAA==AAAAAAAAAAAAAAAAAADwPwAAAAAAAABAnHUAiDzkN34=</DataArray>\n<DataArray type="Int64" Name="offsets" format="ascii">4</DataArray>\n<DataArray type="UInt8" Name="types" format="ascii">10</DataArray></Cells>\n</Piece></UnstructuredGrid></VTKFile>\n',
+     'vtu_float_connectivity.vtu:5', 'Cells connectivity: value 3 is 1e+300, expected an integer')
+# Float64 connectivity 3.9 was truncated to node 3.
+mesh('vtu_float_connectivity_frac.vtu', '<?xml version="1.0"?>\n<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">\n<UnstructuredGrid><Piece NumberOfPoints="4" NumberOfCells="1">\n<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">0 0 0 1 0 0 0 1 0 0 0 1</DataArray></Points>\n<Cells><DataArray type="Float64" Name="connectivity" format="binary">IAAAAA==AAAAAAAAAAAAAAAAAADwPwAAAAAAAABAMzMzMzMzD0A=</DataArray>\n<DataArray type="Int64" Name="offsets" format="ascii">4</DataArray>\n<DataArray type="UInt8" Name="types" format="ascii">10</DataArray></Cells>\n</Piece></UnstructuredGrid></VTKFile>\n',
+     'vtu_float_connectivity_frac.vtu:5', 'Cells connectivity: value 3 is 3.9, expected an integer')
+# A second connectivity array replaced the first.
+mesh('vtu_two_connectivity.vtu', '<?xml version="1.0"?>\n<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">\n<UnstructuredGrid><Piece NumberOfPoints="4" NumberOfCells="1">\n<PointData><DataArray type="Float64" Name="U" NumberOfComponents="3" format="ascii">1 0 0 1 0 0 1 0 0 1 0 0</DataArray></PointData>\n<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">0 0 0 1 0 0 0 1 0 0 0 1</DataArray></Points>\n<Cells><DataArray type="Int64" Name="connectivity" format="ascii">0 1 2 3</DataArray>\n<DataArray type="Int64" Name="connectivity" format="ascii">0 1 3 2</DataArray>\n<DataArray type="Int64" Name="offsets" format="ascii">4</DataArray>\n<DataArray type="UInt8" Name="types" format="ascii">10</DataArray></Cells>\n</Piece></UnstructuredGrid></VTKFile>\n',
+     'vtu_two_connectivity.vtu:7', "Cells DataArray 'connectivity' given a second time in the Piece")
+# A second Points array was ignored.
+mesh('vtu_two_points.vtu', '<?xml version="1.0"?>\n<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian">\n<UnstructuredGrid><Piece NumberOfPoints="4" NumberOfCells="1">\n<PointData><DataArray type="Float64" Name="U" NumberOfComponents="3" format="ascii">1 0 0 1 0 0 1 0 0 1 0 0</DataArray></PointData>\n<Points><DataArray type="Float64" NumberOfComponents="3" format="ascii">0 0 0 1 0 0 0 1 0 0 0 1</DataArray><DataArray type="Float64" NumberOfComponents="3" format="ascii">5 0 0 6 0 0 5 1 0 5 0 1</DataArray></Points>\n<Cells><DataArray type="Int64" Name="connectivity" format="ascii">0 1 2 3</DataArray>\n<DataArray type="Int64" Name="offsets" format="ascii">4</DataArray>\n<DataArray type="UInt8" Name="types" format="ascii">10</DataArray></Cells>\n</Piece></UnstructuredGrid></VTKFile>\n',
+     'vtu_two_points.vtu:5', 'a second Points DataArray in the Piece (first on line 5)')
+# A zlib header of 3 blocks of 2^63 bytes: (blocks - 1) * block size wrapped around 2^64 to 96, so a
+# 96-byte buffer received a block decompressed to 1024 bytes (heap overflow).
+_z = zlib.compress(b"A" * 1024, 0)
+mesh("vtu_zlib_block_size_wraps.vtu",
+     ('<?xml version="1.0"?>\n<VTKFile type="UnstructuredGrid" version="0.1" byte_order="LittleEndian" header_type="UInt64" '
+         'compressor="vtkZLibDataCompressor">\n<UnstructuredGrid><Piece NumberOfPoints="4" NumberOfCells="1">\n'
+         '<Points><DataArray type="Float64" NumberOfComponents="3" format="appended" offset="0"/></Points>\n'
+         '<Cells><DataArray type="Int64" Name="connectivity" format="ascii">0 1 2 3</DataArray>\n'
+         '<DataArray type="Int64" Name="offsets" format="ascii">4</DataArray>\n'
+         '<DataArray type="UInt8" Name="types" format="ascii">10</DataArray></Cells>\n'
+         '</Piece></UnstructuredGrid>\n').encode() + b'<AppendedData encoding="raw">\n_' +
+     struct.pack("<QQQ", 3, 2 ** 63, 96) + struct.pack("<QQQ", len(_z), len(_z), len(_z)) + _z * 3 +
+     b"\n</AppendedData>\n</VTKFile>\n",
+     "vtu_zlib_block_size_wraps.vtu: byte", "claims 3 blocks of 9223372036854775808 bytes", "corrupt header")
+# CGNS (binary, written through libcgns by make_bad_cgns.py; committed, not rewritten here):
+for _n, _e in [("cgns_mixed_bad_type.cgns", ["cgns_mixed_bad_type.cgns", "element 2: element type 100000000 is not a CGNS element type"]),
+               ("cgns_structured_zone.cgns", ["cgns_structured_zone.cgns", "structured zones are not read"]),
+               ("cgns_bc_huge_face_range.cgns", ["cgns_bc_huge_face_range.cgns", "ZoneBC/wall", "element range 1..2147483647 is outside"]),
+               ("cgns_bc_huge_vertex_range.cgns", ["cgns_bc_huge_vertex_range.cgns", "ZoneBC/wall", "vertex range 1..2147483647 is outside"]),
+               ("cgns_overlapping_sections.cgns", ["cgns_overlapping_sections.cgns", "element number 1 is in two element sections"])]:
+    with open(os.path.join(HERE, "meshes", _n), "rb") as f:
+        mesh(_n, f.read(), *_e)
+
+# 1000 variables of 100,000 nodes in 16 KB (count*value repeats): 1e8 values, 2.2 GiB, which the
+# memory check ignored (bad_alloc, or an out-of-memory kill); refused under a 1 GiB limit by the
+# test bad_input_memory_limit_fields.
+DATA["tec_many_variables.dat"] = (
+    'VARIABLES = "X" "Y" ' + " ".join("V%d" % i for i in range(998)) + "\n" +
+    'ZONE T="a" NODES=100000 ELEMENTS=1 DATAPACKING=BLOCK ZONETYPE=FETRIANGLE\n' + "100000*0\n" * 1000 + "1 2 3\n")
 
 # ---- aero tables and surfaces (data/), used by the cases below --------------------------------
 a1 = S.aero1d()

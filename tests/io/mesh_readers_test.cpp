@@ -338,6 +338,38 @@ TEST(Gmsh, TwoDimensional) {
   EXPECT_LT(nodeFieldError(m, "U", u2), 1e-13);
 }
 
+TEST(Gmsh, V22ListsA2DCellOncePerPhysicalGroup) {
+  // gmsh 2.2 repeats an element once per physical group. The repeat was dropped only for 3D
+  // cells, so a 2D mesh got triangle 1 twice (and its ElementData looked incomplete).
+  TempDir t;
+  const std::string p = t.write("groups.msh",
+                                "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n"
+                                "$EndNodes\n$Elements\n3\n1 2 2 1 1 1 2 3\n1 2 2 2 1 1 2 3\n2 2 2 1 1 1 3 4\n$EndElements\n"
+                                "$ElementData\n1\n\"U\"\n1\n0.0\n3\n0\n3\n2\n1 1 0 0\n2 2 0 0\n$EndElementData\n");
+  const RawMesh m = readGmsh(p);
+  ASSERT_EQ(m.cellCount(), 2u);
+  ASSERT_TRUE(m.cell_data.count("U"));
+  EXPECT_EQ(m.cell_data.at("U").values[0], 1.0);
+  EXPECT_EQ(m.cell_data.at("U").values[3], 2.0);
+}
+
+TEST(Gmsh, V22ElementTagsAtTheEndsOfInt64) {
+  // Tags -1 and INT64_MAX: the tag map computed max - min (a signed overflow) before it checked
+  // that the tags were not negative.
+  TempDir t;
+  const std::string p = t.write(
+      "tags.msh",
+      "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n9\n1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n5 0 0 1\n6 1 0 1\n"
+      "7 1 1 1\n8 0 1 1\n9 0.5 0.5 1.5\n$EndNodes\n$Elements\n2\n-1 5 2 0 1 1 2 3 4 5 6 7 8\n"
+      "9223372036854775807 7 2 0 1 5 6 7 8 9\n$EndElements\n$ElementData\n1\n\"U\"\n1\n0.0\n3\n0\n3\n2\n"
+      "-1 1 2 3\n9223372036854775807 4 5 6\n$EndElementData\n");
+  const RawMesh m = readGmsh(p);
+  ASSERT_EQ(m.cellCount(), 2u);
+  const auto& u = m.cell_data.at("U").values;
+  EXPECT_EQ(u[0], 1.0);
+  EXPECT_EQ(u[3], 4.0);
+}
+
 // ---------------------------------------------------------------------------------------------
 // SU2 meshes written by gmsh, restarts in SU2's CSV layout.
 
