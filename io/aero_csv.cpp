@@ -98,7 +98,8 @@ CsvColumns readColumns(std::istream& in, const std::string& source, const std::v
       const std::size_t k = std::size_t(column_of[f]);
       std::string_view t = fields[f];
       if (t.empty()) fail(source, lineno, want[k] + ": empty field");
-      std::string_view num = t.front() == '+' ? t.substr(1) : t;
+      // a leading '+' of a number, not of "+-150" (which from_chars would then read as -150)
+      std::string_view num = t.size() > 1 && t[0] == '+' && t[1] != '-' && t[1] != '+' ? t.substr(1) : t;
       double v = 0.0;
       const auto [ptr, ec] = std::from_chars(num.data(), num.data() + num.size(), v);
       if (ec == std::errc::result_out_of_range)

@@ -213,6 +213,12 @@ ZoneData CgnsReader::zone(int B, int Z, int cell_dim, int phys_dim, const std::s
       failAt(where, "element range " + std::to_string(start) + ".." + std::to_string(end) + " is not valid");
     cgsize_t data_size = 0;
     check(cg_ElementDataSize(fn, B, Z, S, &data_size), where, "cg_ElementDataSize");
+    // Both from the file: checked before anything is sized by them (at most 8 nodes and a type
+    // per element).
+    if (const std::string m = detail::meshMemoryProblem(0, ne); !m.empty()) failAt(where, m);
+    if (data_size < 0 || std::int64_t(data_size) > 9 * ne)
+      failAt(where, "connectivity of " + std::to_string(data_size) + " values for " + std::to_string(ne) +
+                        " elements (expected at most 9 per element)");
     std::vector<cgsize_t> e(static_cast<std::size_t>(std::max<cgsize_t>(data_size, 1)));
     std::vector<cgsize_t> off;
     const bool mixed = type == CGNS_ENUMV(MIXED);
@@ -234,7 +240,11 @@ ZoneData CgnsReader::zone(int B, int Z, int cell_dim, int phys_dim, const std::s
       CellType ct = CellType::Line;
       CGNS_ENUMT(ElementType_t) et = type;
       if (mixed) {
-        p = std::size_t(off[std::size_t(i)]);
+        // Each element starts where the one before ended: other offsets would read some
+        // connectivity twice and skip the rest.
+        if (std::int64_t(off[std::size_t(i)]) != std::int64_t(p))
+          failAt(where, "element " + std::to_string(number) + ": MIXED offset " + std::to_string(off[std::size_t(i)]) +
+                            ", expected " + std::to_string(p) + " (where the element before ends)");
         if (p >= e.size()) failAt(where, "element " + std::to_string(number) + ": MIXED data ends early");
         const std::int64_t t = e[p++];  // from the file: a valid enum value only once checked
         if (t < 0 || t >= std::int64_t(NofValidElementTypes))
@@ -261,6 +271,9 @@ ZoneData CgnsReader::zone(int B, int Z, int cell_dim, int phys_dim, const std::s
       }
       if (mesh::cellDimension(ct) < cell_dim) zd.section_faces[sname].push_back(zd.elems.size() - 1);
     }
+    if (mixed && std::int64_t(off[std::size_t(ne)]) != std::int64_t(p))
+      failAt(where, "the last MIXED offset is " + std::to_string(off[std::size_t(ne)]) + ", expected " + std::to_string(p) +
+                        " (the end of the last element)");
     if (zd.section_faces.count(sname)) zd.section_order.push_back(sname);
   }
   // Solutions: every field of every Vertex and CellCenter solution.
@@ -276,6 +289,11 @@ ZoneData CgnsReader::zone(int B, int Z, int cell_dim, int phys_dim, const std::s
     const bool vertex = loc == CGNS_ENUMV(Vertex);
     if (!vertex && loc != CGNS_ENUMV(CellCenter))
       failAt(where, std::string("FlowSolution at ") + GridLocationName[loc] + " is not read (expected Vertex or CellCenter)");
+    CGNS_ENUMT(PointSetType_t) ptset = CGNS_ENUMV(PointSetTypeNull);
+    cgsize_t npts = 0;
+    check(cg_sol_ptset_info(fn, B, Z, S, &ptset, &npts), where, "cg_sol_ptset_info");
+    if (ptset != CGNS_ENUMV(PointSetTypeNull))  // values for some points only, in the point set's order
+      failAt(where, "a FlowSolution on a PointList or PointRange is not read (expected values at every vertex or cell)");
     const std::int64_t count = vertex ? zd.nvertex : zd.ncell;
     if (!vertex && nvol != zd.ncell)
       failAt(where, "CellCenter data for " + std::to_string(zd.ncell) + " cells, but the zone has " + std::to_string(nvol) + " " +
@@ -372,6 +390,8 @@ mesh::RawMesh CgnsReader::read() {
   int nbases = 0;
   check(cg_nbases(fn, &nbases), "file", "cg_nbases");
   if (nbases < 1) detail::fail(path_, "no CGNSBase_t in the file");
+  if (nbases > 1)  // reading base 1 alone would drop the others' zones without a word
+    detail::fail(path_, std::to_string(nbases) + " CGNSBase_t nodes: one base is read (export a single base)");
   char bname[64] = {};
   int cell_dim = 0, phys_dim = 0;
   check(cg_base_read(fn, 1, bname, &cell_dim, &phys_dim), "base 1", "cg_base_read");

@@ -257,13 +257,18 @@ void GmshReader::physicalNames() {
   for (std::int64_t i = 0; i < n; ++i) {
     const std::size_t line_at = t_.pos;
     const int dim = int(t_.integer([&] { return "the dimension of physical name " + std::to_string(i + 1); }, 0, 3));
-    const int tag = int(t_.integer([&] { return "the tag of physical name " + std::to_string(i + 1); }));
+    const int tag = int(t_.integer([&] { return "the tag of physical name " + std::to_string(i + 1); }, 0, INT32_MAX));
     std::string_view rest = t_.restOfLine();
     const std::size_t q1 = rest.find('"');
     const std::size_t q2 = rest.rfind('"');
     if (q1 == std::string_view::npos || q2 == q1)
       t_.failAt(line_at, "expected a quoted physical name, got " + detail::quoteToken(rest));
-    phys_names_[{dim, tag}] = std::string(rest.substr(q1 + 1, q2 - q1 - 1));
+    // A (dimension, tag) named twice would silently rename the group (a wall becoming far field).
+    auto [it, fresh] = phys_names_.emplace(std::make_pair(dim, tag), std::string(rest.substr(q1 + 1, q2 - q1 - 1)));
+    if (!fresh)
+      t_.failAt(line_at, "physical group " + std::to_string(tag) + " of dimension " + std::to_string(dim) +
+                             " named a second time (\"" + std::string(rest.substr(q1 + 1, q2 - q1 - 1)) + "\", after \"" +
+                             it->second + "\")");
   }
   endSection("PhysicalNames");
 }
@@ -410,7 +415,7 @@ void GmshReader::elements22() {
       return "element " + std::to_string(i + 1) + " of " + std::to_string(n) + " (tag type ntags tags... nodes...)";
     };
     const std::int64_t tag = t_.integer(what);
-    const int type = int(t_.integer(what));
+    const int type = int(t_.integer(what, 0, INT32_MAX));  // in range before it is narrowed
     const int ntags = int(t_.integer(what, 0, 100));
     int phys = 0, elementary = 0;
     for (int k = 0; k < ntags; ++k) {

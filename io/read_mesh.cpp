@@ -141,7 +141,8 @@ void failByte(const std::string& path, std::int64_t byte, const std::string& msg
 void fail(const std::string& path, const std::string& msg) { throw InputError(path + ": " + msg); }
 
 bool parseDouble(std::string_view s, double& v) {
-  if (!s.empty() && s[0] == '+') s.remove_prefix(1);
+  // A leading '+' of a number, not of "+-150" (which from_chars would then read as -150).
+  if (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);
   if (s.empty()) return false;
   const char* end = s.data() + s.size();
   auto [p, ec] = std::from_chars(s.data(), end, v);
@@ -160,7 +161,7 @@ bool parseDouble(std::string_view s, double& v) {
 }
 
 bool parseInt(std::string_view s, std::int64_t& v) {
-  if (!s.empty() && s[0] == '+') s.remove_prefix(1);
+  if (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);  // as parseDouble
   if (s.empty()) return false;
   const char* end = s.data() + s.size();
   auto [p, ec] = std::from_chars(s.data(), end, v);

@@ -1,5 +1,6 @@
 // SU2 native mesh (.su2) reader with SU2's ASCII restart CSV as the solution. See
 // io/mesh_readers.hpp. SU2 numbers element types and orders nodes as VTK does.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -79,7 +80,7 @@ class Su2Reader {
 void Su2Reader::element(std::string_view line, std::size_t at, const std::string& what, detail::CellList& out, bool faces) {
   lineInts(line, at, ints_);
   if (ints_.empty()) t_.failAt(at, "expected " + what + " (VTK type and node indices)");
-  const int vtk = int(ints_[0]);
+  const std::int64_t vtk = ints_[0];  // not narrowed: int() would wrap 2^32 + 10 to a tetrahedron
   CellType ct;
   switch (vtk) {
     case 3:
@@ -129,8 +130,9 @@ mesh::RawMesh Su2Reader::read() {
       t_.failAt(at, "expected a keyword such as NDIME=, NELEM=, NPOIN= or NMARK=, got " + detail::quoteToken(line));
     if (key == "NDIME") {
       once(ndime_at, key);
-      ndime = int(countOf(value, at, key));
-      if (ndime != 2 && ndime != 3) t_.failAt(at, "expected NDIME= 2 or 3, got " + detail::quoteToken(value));
+      const std::int64_t d = countOf(value, at, key);
+      if (d != 2 && d != 3) t_.failAt(at, "expected NDIME= 2 or 3, got " + detail::quoteToken(value));
+      ndime = int(d);
     } else if (key == "NZONE") {
       if (countOf(value, at, key) > 1) t_.failAt(at, "multi-zone SU2 meshes are not read (expected NZONE= 1)");
     } else if (key == "IZONE") {
@@ -157,12 +159,32 @@ mesh::RawMesh Su2Reader::read() {
       for (std::int64_t i = 0; i < npoin_; ++i) {
         if (!nextLine(line, at))
           t_.failAt(at, "expected point " + std::to_string(i) + " of NPOIN= " + std::to_string(npoin_) + ", got end of file");
-        const std::size_t save = t_.pos;
-        t_.pos = at;
-        for (int k = 0; k < ndime; ++k)
-          raw.points.push_back(t_.real([&] { return "coordinate " + std::to_string(k + 1) + " of point " + std::to_string(i); }));
+        // The point's own line: NDIME coordinates and an optional index (a short line must not take
+        // its last coordinate from the next one).
+        std::size_t p = 0, k = 0;
+        while (p < line.size()) {
+          while (p < line.size() && (line[p] == ' ' || line[p] == '\t' || line[p] == '\r')) ++p;
+          if (p >= line.size()) break;
+          std::size_t e = p;
+          while (e < line.size() && !(line[e] == ' ' || line[e] == '\t' || line[e] == '\r')) ++e;
+          const std::string_view tok = line.substr(p, e - p);
+          double v = 0;
+          if (k < std::size_t(ndime)) {
+            if (!detail::parseDouble(tok, v) || !std::isfinite(v))
+              t_.failAt(at, "expected coordinate " + std::to_string(k + 1) + " of point " + std::to_string(i) +
+                                " (a finite number), got " + detail::quoteToken(tok));
+            raw.points.push_back(v);
+          } else if (k > std::size_t(ndime)) {
+            t_.failAt(at, "point " + std::to_string(i) + ": expected " + std::to_string(ndime) +
+                              " coordinates and an optional index, got more values");
+          }
+          ++k;
+          p = e;
+        }
+        if (k < std::size_t(ndime))
+          t_.failAt(at, "point " + std::to_string(i) + ": expected " + std::to_string(ndime) + " coordinates, got " +
+                            std::to_string(k));
         if (ndime == 2) raw.points.push_back(0.0);
-        t_.pos = save;
       }
     } else if (key == "NMARK") {
       once(nmark_at, key);
@@ -238,7 +260,12 @@ void readRestart(mesh::RawMesh& raw, const std::string& path) {
     }
   };
   std::string_view header = t.restOfLine();
-  split(header, [&](std::string_view f) { names.emplace_back(f); });
+  split(header, [&](std::string_view f) {
+    // One column per name: a repeated one would replace the first (which one is the field?)
+    if (std::find(names.begin(), names.end(), f) != names.end())
+      t.failAt(0, "column " + detail::quoteToken(f) + " appears twice in the header");
+    names.emplace_back(f);
+  });
   auto col = [&](const char* n) {
     for (std::size_t i = 0; i < names.size(); ++i)
       if (names[i] == n) return std::int64_t(i);
@@ -250,6 +277,8 @@ void readRestart(mesh::RawMesh& raw, const std::string& path) {
     t.failAt(0, std::string("expected a header \"PointID\",\"x\",\"y\"") + (raw.dimension == 3 ? ",\"z\"" : "") +
                     ",... (SU2's restart CSV), got " + detail::quoteToken(header));
   const std::size_t nn = raw.nodeCountTotal();
+  // A column per header name, for every point: checked before it is allocated.
+  if (const std::string m = detail::meshMemoryProblem(std::int64_t(nn), 0, double(names.size()) * double(nn)); !m.empty()) t.failAt(0, m);
   std::vector<std::vector<double>> cols(names.size(), std::vector<double>(nn, NAN));
   std::vector<char> got(nn, 0);
   // Coordinates must match the mesh: a restart of another mesh (or another numbering) is an error.

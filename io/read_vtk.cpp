@@ -45,8 +45,12 @@ std::int64_t binaryInt(const char* p, std::string_view type) {
   if (type == "short") return detail::loadOrdered<std::int16_t>(p, true);
   if (type == "unsigned_int") return detail::loadOrdered<std::uint32_t>(p, true);
   if (type == "int") return detail::loadOrdered<std::int32_t>(p, true);
-  if (type == "float") return std::int64_t(detail::loadOrdered<float>(p, true));
-  if (type == "double") return std::int64_t(detail::loadOrdered<double>(p, true));
+  if (type == "float" || type == "double") {
+    // Integers stored as floating point: only a whole number an int64 holds converts; anything
+    // else becomes -1, which every caller refuses as out of range (a node index, an offset).
+    const double d = type == "float" ? double(detail::loadOrdered<float>(p, true)) : detail::loadOrdered<double>(p, true);
+    return std::fabs(d) <= 9007199254740992.0 && d == std::floor(d) ? std::int64_t(d) : -1;
+  }
   return std::int64_t(detail::loadOrdered<std::uint64_t>(p, true));
 }
 
@@ -139,7 +143,17 @@ class VtkReader {
     ArrayAt a{t_.pos, typeSize(type)};
     if (binary_) {
       const char* p = t_.data().data() + t_.pos;
-      for (std::size_t i = 0; i < count; ++i) v[i] = binaryInt(p + i * std::size_t(a.size), type);
+      const bool real = type == "float" || type == "double";
+      for (std::size_t i = 0; i < count; ++i) {
+        const char* q = p + i * std::size_t(a.size);
+        if (real) {  // integers stored as floating point: whole numbers only
+          const double d = binaryValue(q, type);
+          if (!(std::fabs(d) <= 9007199254740992.0) || d != std::floor(d))
+            t_.failByteAt(t_.pos + i * std::size_t(a.size),
+                          what + ": value " + std::to_string(i) + " is " + detail::numberText(d) + ", expected an integer");
+        }
+        v[i] = binaryInt(q, type);
+      }
       t_.pos += count * std::size_t(a.size);
     } else {
       for (std::size_t i = 0; i < count; ++i)
@@ -177,6 +191,17 @@ class VtkReader {
   std::vector<std::int64_t> types_;
   ArrayAt types_at_;
   std::map<std::string, mesh::Field> point_data_, cell_data_;
+  std::map<std::string, std::size_t> point_at_, cell_at_;  // where each array began
+
+  /// Remembers where array `name` of point or cell data began; a second array of that name
+  /// (a repeated VECTORS, a second POINT_DATA block, a FIELD array named like one) is an error.
+  void noteArray(bool points, const std::string& name, std::size_t at) {
+    auto& where = points ? point_at_ : cell_at_;
+    auto [it, fresh] = where.emplace(name, at);
+    if (!fresh)
+      t_.failAt(at, std::string(points ? "POINT_DATA" : "CELL_DATA") + " array '" + name +
+                        "' given a second time (first on line " + std::to_string(t_.lineOf(it->second)) + ")");
+  }
 };
 
 void VtkReader::skipMetadata() {
@@ -239,6 +264,10 @@ mesh::RawMesh VtkReader::read() {
       have_types = true;
     } else if (kw == "POINT_DATA" || kw == "CELL_DATA") {
       const bool pts = kw == "POINT_DATA";
+      // The count is checked against the POINTS or CELL_TYPES count, which must be known.
+      if (pts ? points_at == kUnseen : types_at == kUnseen)
+        t_.failAt(at, std::string(kw) + " before " + (pts ? "POINTS" : "CELL_TYPES") + " (expected the " +
+                          (pts ? "points" : "cell types") + " first)");
       const std::size_t n = count(pts ? "the POINT_DATA count" : "the CELL_DATA count");
       const std::size_t expected = pts ? points_.size() / 3 : types_.size();
       if (n != expected)
@@ -357,13 +386,16 @@ void VtkReader::readField(std::map<std::string, mesh::Field>* out, std::size_t n
     if (type == "string" || type == "utf8_string" || type == "bit" || typeSize(type) == 0) {
       if (binary_ || out)
         t_.failAt(type_at, "FIELD array '" + nm + "' of type " + std::string(type) + " is not read (numeric arrays only)");
-      // ASCII dataset field data: one string per line.
+      // ASCII dataset field data: one string per line, each at least one byte (a count beyond
+      // the file would loop on its end for ever).
       t_.restOfLine();
+      detail::checkCountFits(t_, t_.pos, std::int64_t(tuples), double(comps), "strings of FIELD array '" + nm + "'");
       for (std::size_t k = 0; k < comps * tuples; ++k) t_.restOfLine();
       continue;
     }
     if (out && tuples != n_expected)
       t_.failAt(at, "FIELD array '" + nm + "' has " + std::to_string(tuples) + " tuples, expected " + std::to_string(n_expected));
+    if (out) noteArray(out == &point_data_, nm, at);
     mesh::Field f;
     f.components = int(comps);
     f.values = reals(comps * tuples, type, "FIELD array '" + nm + "'");
@@ -444,6 +476,7 @@ void VtkReader::readAttributes(bool points, std::size_t n) {
     if (typeSize(type) == 0)
       t_.failAt(at,
                 std::string(kw) + " '" + name + "': data type " + detail::quoteToken(type) + " is not read (numeric types only)");
+    noteArray(points, name, at);
     mesh::Field f;
     f.components = comps;
     f.values = reals(std::size_t(comps) * n, type, std::string(kw) + " '" + name + "'");
@@ -472,6 +505,8 @@ void VtkReader::assemble(mesh::RawMesh& raw) {
   all.reserve(nc, conn_.size());
   keep.reserve(nc);
   for (std::size_t c = 0; c < nc; ++c) {
+    if (types_[c] < 0 || types_[c] > 255)  // VTK cell types are one byte; int() would wrap 2^32 + 10 to a tetrahedron
+      failValue(types_at_, c, "cell " + std::to_string(c) + ": type " + std::to_string(types_[c]) + " is not a VTK cell type");
     std::string e = detail::addVtkCell(all, keep, int(types_[c]), conn_.data() + offsets_[c], offsets_[c + 1] - offsets_[c]);
     if (!e.empty()) failValue(types_at_, c, "cell " + std::to_string(c) + ": " + e);
   }
@@ -479,7 +514,14 @@ void VtkReader::assemble(mesh::RawMesh& raw) {
   for (const char* nm : {"CellEntityIds", "gmsh:physical", "patchID", "patchId"}) {
     auto it = cell_data_.find(nm);
     if (it != cell_data_.end() && it->second.components == 1) {
-      for (double v : it->second.values) labels.push_back(std::int64_t(v));
+      for (std::size_t k = 0; k < it->second.values.size(); ++k) {
+        const double v = it->second.values[k];
+        if (!(std::fabs(v) <= 2147483647.0) || v != std::floor(v))  // a label, not a value to truncate or overflow
+          t_.failAt(cell_at_.at(nm), std::string("CELL_DATA '") + nm + "': value " +
+                                                                   std::to_string(k) + " is " + detail::numberText(v) +
+                                                                   ", expected an integer boundary label");
+        labels.push_back(std::int64_t(v));
+      }
       break;
     }
   }

@@ -57,7 +57,8 @@ bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' ||
 /// Parse all of `tok` as a finite double; nullopt-like failure is reported by the caller's message.
 enum class NumStatus { Ok, Bad, NonFinite };
 NumStatus parseDouble(std::string_view tok, double& out) {
-  if (!tok.empty() && tok.front() == '+') tok.remove_prefix(1);  // from_chars rejects a leading '+'
+  // from_chars rejects a leading '+'; "+-1" must stay rejected, not become -1
+  if (tok.size() > 1 && tok[0] == '+' && tok[1] != '-' && tok[1] != '+') tok.remove_prefix(1);
   if (tok.empty()) return NumStatus::Bad;
   const auto [end, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), out);
   if (ec == std::errc::result_out_of_range) return NumStatus::NonFinite;
@@ -274,11 +275,20 @@ bool startsWithSolid(const std::string& d) {
          (d.size() - i == 5 || isSpace(d[i + 5]));
 }
 
-TriangleSurface readStl(const std::string& path, const std::string& d) {
+/// Text as an editor may have saved it: without a UTF-8 byte-order mark in front and DOS's Ctrl-Z
+/// end-of-file marks behind (both would hide the text from the checks that recognise it).
+std::string withoutTextMarks(const std::string& d) {
+  std::size_t b = d.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0, e = d.size();
+  while (e > b && d[e - 1] == '\x1a') --e;
+  return d.substr(b, e - b);
+}
+
+TriangleSurface readStl(const std::string& path, const std::string& raw) {
+  // A binary STL's 80-byte header is arbitrary bytes: its size check sees the file as it is.
+  const bool binary_size = raw.size() >= 84 && raw.size() == 84 + 50 * std::uint64_t(le32(raw, 80));
+  const std::string d = binary_size ? raw : withoutTextMarks(raw);
   const bool solid = startsWithSolid(d);
-  if (d.size() >= 84 && d.size() == 84 + 50 * std::uint64_t(le32(d, 80)) && !(solid && looksLikeText(d))) {
-    return readBinaryStl(path, d);
-  }
+  if (binary_size && !(solid && looksLikeText(d))) return readBinaryStl(path, d);
   if (solid && looksLikeText(d)) return AsciiStlParser(path, d).parse();
   if (d.size() < 84) {
     failByte(path, d.size(),
@@ -403,7 +413,7 @@ kernel::TriangleSurface readSurface(const std::string& path) {
     throw InputError(path + ": unknown surface file type '" + ext + "' (expected .stl or .obj)");
   }
   const std::string data = readAll(path);
-  return ext == ".stl" ? readStl(path, data) : readObj(path, data);
+  return ext == ".stl" ? readStl(path, data) : readObj(path, withoutTextMarks(data));
 }
 
 }  // namespace icetraj::io

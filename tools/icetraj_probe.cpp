@@ -95,7 +95,7 @@ std::vector<Point> readPoints(const std::string& path) {
       p.text[k] = f[std::size_t(col[k])];
       const char* b = p.text[k].c_str();
       const char* e = b + p.text[k].size();
-      if (*b == '+') ++b;
+      if (e - b > 1 && b[0] == '+' && b[1] != '-' && b[1] != '+') ++b;  // "+1", not "+-1"
       auto [ptr, ec] = std::from_chars(b, e, p.x[k]);
       if (ec != std::errc() || ptr != e || !std::isfinite(p.x[k]))
         throw InputError(path + ":" + std::to_string(lineno) + ": expected a finite number for " + "xyz"[k] + ", got \"" +

@@ -16,7 +16,7 @@ RealDouble = 4
 Structured, Unstructured = 2, 3
 QUAD_4, HEXA_8, MIXED = 7, 17, 20
 Vertex, FaceCenter = 2, 4
-PointRange = 4
+PointList, PointRange = 2, 4
 BCWall = 20
 
 
@@ -102,3 +102,66 @@ for n, val in ((b"VelocityX", 1.0), (b"VelocityY", 2.0), (b"VelocityZ", 3.0)):
     F = I()
     ok(L.cg_field_write(fn, B, Z, Sol, RealDouble, n, arr(C.c_double, [val] * 8), C.byref(F)), "cg_field_write")
 ok(L.cg_close(fn), "close")
+
+# ---- a second review (2026-12): two hexahedra side by side (u = x at the vertices) -------------
+# MIXED offsets that read hex A twice and lose hex B; a FlowSolution on a PointList (values in
+# another order) and on a PointRange subset, which were read as if in vertex order; a second base,
+# whose zones were dropped; a MIXED ElementRange of 2^31 - 1 elements, sized before it was checked.
+X = [0,1,1,0,0,1,1,0, 2,2,2,2]; Y=[0,0,1,1,0,0,1,1, 0,1,0,1]; Z_=[0,0,0,0,1,1,1,1, 0,0,1,1]
+HA = [1,2,3,4,5,6,7,8]; HB = [2,9,10,3,6,11,12,7]
+def open_base(name, nb=1):
+    fn = I(); ok(L.cg_open(path(name), 1, C.byref(fn)), "open")
+    Bs=[]
+    for k in range(nb):
+        B = I(); ok(L.cg_base_write(fn, b"Base%d" % (k+1), 3, 3, C.byref(B)), "base"); Bs.append(B)
+    return fn, Bs
+def zone(fn, B, xs=X, ys=Y, zs=Z_, ncell=2):
+    Zn = I(); ok(L.cg_zone_write(fn, B, b"Zone", arr(I,[len(xs), ncell, 0]), Unstructured, C.byref(Zn)), "zone")
+    for n, v in ((b"CoordinateX", xs), (b"CoordinateY", ys), (b"CoordinateZ", zs)):
+        c = I(); ok(L.cg_coord_write(fn, B, Zn, RealDouble, n, arr(C.c_double, [float(a) for a in v]), C.byref(c)), "coord")
+    return Zn
+def vel(fn, B, Zn, u, name=b"FlowSolution"):
+    Sol = I(); ok(L.cg_sol_write(fn, B, Zn, name, Vertex, C.byref(Sol)), "sol")
+    for n, val in ((b"VelocityX", u), (b"VelocityY", [0.0]*len(u)), (b"VelocityZ", [0.0]*len(u))):
+        F = I(); ok(L.cg_field_write(fn, B, Zn, Sol, RealDouble, n, arr(C.c_double, val), C.byref(F)), "field")
+    return Sol
+UX = [float(x) for x in X]   # u = x
+# ok: MIXED with correct offsets
+def mixed(name, offs):
+    fn, (B,) = open_base(name); Zn = zone(fn, B)
+    e = [HEXA_8]+HA+[HEXA_8]+HB
+    ok(L.cg_poly_section_write(fn, B, Zn, b"Cells", MIXED, 1, 2, 0, arr(I, e), arr(I, offs), C.byref(S)), "poly")
+    vel(fn, B, Zn, UX); ok(L.cg_close(fn), "close")
+mixed("cgns_mixed_offsets_reuse.cgns", [0, 0, 18])   # element 2 starts at element 1's data: hex B lost, hex A twice
+def hexes(fn, B, Zn):
+    ok(L.cg_section_write(fn, B, Zn, b"Hex", HEXA_8, 1, 2, 0, arr(I, HA+HB), C.byref(S)), "section")
+# solution with a PointList in reverse vertex order: values belong to vertices 12..1
+fn, (B,) = open_base("cgns_sol_pointlist.cgns"); Zn = zone(fn, B); hexes(fn, B, Zn)
+Sol = I(); pl = list(range(12, 0, -1))
+ok(L.cg_sol_ptset_write(fn, B, Zn, b"FlowSolution", Vertex, PointList, 12, arr(I, pl), C.byref(Sol)), "ptset sol")
+for n, val in ((b"VelocityX", [UX[p-1] for p in pl]), (b"VelocityY", [0.0]*12), (b"VelocityZ", [0.0]*12)):
+    F = I(); ok(L.cg_field_write(fn, B, Zn, Sol, RealDouble, n, arr(C.c_double, val), C.byref(F)), "field")
+ok(L.cg_close(fn), "close")
+# solution with a PointRange 1..8 (subset) of 12 vertices
+fn, (B,) = open_base("cgns_sol_pointrange.cgns"); Zn = zone(fn, B); hexes(fn, B, Zn)
+Sol = I()
+ok(L.cg_sol_ptset_write(fn, B, Zn, b"FlowSolution", Vertex, PointRange, 2, arr(I, [1, 8]), C.byref(Sol)), "ptset sol")
+for n, val in ((b"VelocityX", UX[:8]), (b"VelocityY", [0.0]*8), (b"VelocityZ", [0.0]*8)):
+    F = I(); ok(L.cg_field_write(fn, B, Zn, Sol, RealDouble, n, arr(C.c_double, val), C.byref(F)), "field")
+ok(L.cg_close(fn), "close")
+# two bases: base 2 holds the second hex, silently ignored
+fn, (B1, B2) = open_base("cgns_two_bases.cgns", 2)
+Zn = zone(fn, B1, X[:8], Y[:8], Z_[:8], 1)
+ok(L.cg_section_write(fn, B1, Zn, b"Hex", HEXA_8, 1, 1, 0, arr(I, HA), C.byref(S)), "section"); vel(fn, B1, Zn, UX[:8])
+xs=[x+1 for x in X[:8]]
+Zn2 = zone(fn, B2, xs, Y[:8], Z_[:8], 1)
+ok(L.cg_section_write(fn, B2, Zn2, b"Hex", HEXA_8, 1, 1, 0, arr(I, HA), C.byref(S)), "section"); vel(fn, B2, Zn2, [float(x) for x in xs])
+ok(L.cg_close(fn), "close")
+# MIXED ElementRange patched to 1..2^31-1: off sized from it before anything is compared
+mixed("cgns_mixed_huge_range.cgns", [0, 9, 18])
+cg, root, node = I(), C.c_double(), C.c_double()
+ok(L.cgio_open_file(path("cgns_mixed_huge_range.cgns"), 2, 0, C.byref(cg)), "cgio_open")
+ok(L.cgio_get_root_id(cg, C.byref(root)), "root")
+ok(L.cgio_get_node_id(cg, root, b"/Base1/Zone/Cells/ElementRange", C.byref(node)), "node")
+ok(L.cgio_write_all_data(cg, node, arr(I, [1, 2147483647])), "write")
+ok(L.cgio_close_file(cg), "close")

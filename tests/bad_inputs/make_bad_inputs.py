@@ -177,6 +177,63 @@ for _n, _e in [("cgns_mixed_bad_type.cgns", ["cgns_mixed_bad_type.cgns", "elemen
     with open(os.path.join(HERE, "meshes", _n), "rb") as f:
         mesh(_n, f.read(), *_e)
 
+# ---- found by a second review (2026-12) --------------------------------------------------------
+# CELL_DATA 0 before CELL_TYPES passed the count check (no types yet), and the fields were indexed per cell (segfault).
+mesh('vtk_celldata_first.vtk', '# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n0 0 0 1 0 0 0 1 0 0 0 1\nCELL_DATA 0\nSCALARS p double 1\nLOOKUP_TABLE default\nCELLS 2 9\n4 0 1 2 3\n3 0 1 2\nCELL_TYPES 2\n10\n5\nPOINT_DATA 4\nVECTORS U double\n1 0 0 1 0 0 1 0 0 1 0 0\n',
+     'vtk_celldata_first.vtk:7', 'CELL_DATA before CELL_TYPES (expected the cell types first)')
+# A FIELD string array of 2^20 x 2^40 lines looped on the end of the file (hang).
+mesh('vtk_field_string_hang.vtk', '# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n0 0 0 1 0 0 0 1 0 0 0 1\nCELLS 2 9\n4 0 1 2 3\n3 0 1 2\nCELL_TYPES 2\n10\n5\nFIELD FieldData 1\nnames 1048576 1099511627776 string\nabc\nPOINT_DATA 4\nVECTORS U double\n1 0 0 1 0 0 1 0 0 1 0 0\n',
+     'vtk_field_string_hang.vtk:15', 'the file is too short for 1099511627776 strings of FIELD array')
+# BINARY double CONNECTIVITY 3.9 was truncated to node 3 (1e300 and nan: undefined casts).
+mesh('vtk51_bin_conn_frac.vtk', b'# vtk DataFile Version 5.1\nt\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00?\xf0\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00?\xf0\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00?\xf0\x00\x00\x00\x00\x00\x00\nCELLS 3 7\nOFFSETS double\n\x00\x00\x00\x00\x00\x00\x00\x00@\x10\x00\x00\x00\x00\x00\x00@\x1c\x00\x00\x00\x00\x00\x00\nCONNECTIVITY double\n\x00\x00\x00\x00\x00\x00\x00\x00?\xf0\x00\x00\x00\x00\x00\x00@\x00\x00\x00\x00\x00\x00\x00@\x0f333333\x00\x00\x00\x00\x00\x00\x00\x00?\xf0\x00\x00\x00\x00\x00\x00@\x00\x00\x00\x00\x00\x00\x00\nCELL_TYPES 2\n\x00\x00\x00\n\x00\x00\x00\x05\nPOINT_DATA 4\nVECTORS U double\n?\xf0\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00?\xf0\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00?\xf0\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00?\xf0\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\n',
+     'vtk51_bin_conn_frac.vtk: byte', 'CONNECTIVITY: value 3 is 3.9, expected an integer')
+# BINARY double OFFSETS with a nan.
+mesh('vtk51_bin_offsets_nan.vtk', b'# vtk DataFile Version 5.1\nt\nBINARY\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00?\xf0\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00?\xf0\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00?\xf0\x00\x00\x00\x00\x00\x00\nCELLS 3 7\nOFFSETS double\n\x00\x00\x00\x00\x00\x00\x00\x00\x7f\xf8\x00\x00\x00\x00\x00\x00@\x1c\x00\x00\x00\x00\x00\x00\nCONNECTIVITY vtktypeint64\n\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x01\x00\x00\x00\x00\x00\x00\x00\x02\x00\x00\x00\x00\x00\x00\x00\x03\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x01\x00\x00\x00\x00\x00\x00\x00\x02\nCELL_TYPES 2\n\x00\x00\x00\n\x00\x00\x00\x05\nPOINT_DATA 4\nVECTORS U double\n?\xf0\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00?\xf0\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00?\xf0\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00?\xf0\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\x00\n',
+     'vtk51_bin_offsets_nan.vtk: byte', 'OFFSETS: value 1 is nan, expected an integer')
+# CellEntityIds of 1e300 (an undefined cast to a boundary label).
+mesh('vtk_entityids_huge.vtk', '# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n0 0 0 1 0 0 0 1 0 0 0 1\nCELLS 2 9\n4 0 1 2 3\n3 0 1 2\nCELL_TYPES 2\n10\n5\nCELL_DATA 2\nSCALARS CellEntityIds double 1\nLOOKUP_TABLE default\n0 1e300\nPOINT_DATA 4\nVECTORS U double\n1 0 0 1 0 0 1 0 0 1 0 0\n',
+     'vtk_entityids_huge.vtk:14', "CELL_DATA 'CellEntityIds': value 1 is 1e+300, expected an integer")
+# CellEntityIds 3.9 became boundary 3.
+mesh('vtk_entityids_frac.vtk', '# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n0 0 0 1 0 0 0 1 0 0 0 1\nCELLS 2 9\n4 0 1 2 3\n3 0 1 2\nCELL_TYPES 2\n10\n5\nCELL_DATA 2\nSCALARS CellEntityIds double 1\nLOOKUP_TABLE default\n0 3.9\nPOINT_DATA 4\nVECTORS U double\n1 0 0 1 0 0 1 0 0 1 0 0\n',
+     'vtk_entityids_frac.vtk:14', "CELL_DATA 'CellEntityIds': value 1 is 3.9, expected an integer")
+# Cell type 2^32 + 10 was read as a tetrahedron.
+mesh('vtk_type_wrap.vtk', '# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n0 0 0 1 0 0 0 1 0 0 0 1\nCELLS 2 9\n4 0 1 2 3\n3 0 1 2\nCELL_TYPES 2\n4294967306\n5\nPOINT_DATA 4\nVECTORS U double\n1 0 0 1 0 0 1 0 0 1 0 0\n',
+     'vtk_type_wrap.vtk:11', 'cell 0: type 4294967306 is not a VTK cell type')
+# A second VECTORS U replaced the first.
+mesh('vtk_dup_scalars.vtk', '# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n0 0 0 1 0 0 0 1 0 0 0 1\nCELLS 2 9\n4 0 1 2 3\n3 0 1 2\nCELL_TYPES 2\n10\n5\nPOINT_DATA 4\nVECTORS U double\n1 0 0 1 0 0 1 0 0 1 0 0\nVECTORS U double\n5 0 0 5 0 0 5 0 0 5 0 0\n',
+     'vtk_dup_scalars.vtk:16', "POINT_DATA array 'U' given a second time (first on line 14)")
+# A second POINT_DATA block's U replaced the first.
+mesh('vtk_pointdata_twice.vtk', '# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n0 0 0 1 0 0 0 1 0 0 0 1\nCELLS 2 9\n4 0 1 2 3\n3 0 1 2\nCELL_TYPES 2\n10\n5\nPOINT_DATA 4\nVECTORS U double\n1 0 0 1 0 0 1 0 0 1 0 0\nPOINT_DATA 4\nVECTORS U double\n5 0 0 5 0 0 5 0 0 5 0 0\n',
+     'vtk_pointdata_twice.vtk:17', "POINT_DATA array 'U' given a second time (first on line 14)")
+# A FIELD array named U replaced VECTORS U.
+mesh('vtk_field_replaces.vtk', '# vtk DataFile Version 3.0\nt\nASCII\nDATASET UNSTRUCTURED_GRID\nPOINTS 4 double\n0 0 0 1 0 0 0 1 0 0 0 1\nCELLS 2 9\n4 0 1 2 3\n3 0 1 2\nCELL_TYPES 2\n10\n5\nPOINT_DATA 4\nVECTORS U double\n1 0 0 1 0 0 1 0 0 1 0 0\nFIELD FieldData 1\nU 3 4 double\n5 0 0 5 0 0 5 0 0 5 0 0\n',
+     'vtk_field_replaces.vtk:17', "POINT_DATA array 'U' given a second time (first on line 14)")
+# NDIME= 4294967299 became 3.
+mesh('su2_ndime_wraps.su2', 'NDIME= 4294967299\nNELEM= 1\n10 0 1 2 3 0\nNPOIN= 4\n0 0 0 0\n1 0 0 1\n0 1 0 2\n0 0 1 3\nNMARK= 1\nMARKER_TAG= wall\nMARKER_ELEMS= 1\n5 0 1 2\n',
+     'su2_ndime_wraps.su2:1', "expected NDIME= 2 or 3, got '4294967299'")
+# Element type 4294967306 was read as a tetrahedron.
+mesh('su2_element_type_wraps.su2', 'NDIME= 3\nNELEM= 1\n4294967306 0 1 2 3 0\nNPOIN= 4\n0 0 0 0\n1 0 0 1\n0 1 0 2\n0 0 1 3\nNMARK= 1\nMARKER_TAG= wall\nMARKER_ELEMS= 1\n5 0 1 2\n',
+     'su2_element_type_wraps.su2:3', 'element 0: element type 4294967306 is not an SU2 type (expected 3')
+# A 3D point of two coordinates took its z from the next line.
+mesh('su2_point_two_coordinates.su2', 'NDIME= 3\nNELEM= 1\n10 0 1 2 3 0\nNPOIN= 4\n0 0 0 0\n1 0\n0 1 0 2\n0 0 1 3\nNMARK= 1\nMARKER_TAG= wall\nMARKER_ELEMS= 1\n5 0 1 2\n',
+     'su2_point_two_coordinates.su2:6', 'point 1: expected 3 coordinates, got 2')
+# The same on the last point: the error named the NMARK= line.
+mesh('su2_last_point_short.su2', 'NDIME= 3\nNELEM= 1\n10 0 1 2 3 0\nNPOIN= 4\n0 0 0 0\n1 0 0 1\n0 1 0 2\n0 0\nNMARK= 1\nMARKER_TAG= wall\nMARKER_ELEMS= 1\n5 0 1 2\n',
+     'su2_last_point_short.su2:8', 'point 3: expected 3 coordinates, got 2')
+# Physical group 5 named twice: the wall became far field.
+mesh('msh_physical_name_twice.msh', '$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$PhysicalNames\n3\n2 5 "wall"\n2 5 "farfield"\n3 1 "fluid"\n$EndPhysicalNames\n$Entities\n0 0 1 1\n1 0 0 0 1 1 0 1 5 0\n1 0 0 0 1 1 1 1 1 0\n$EndEntities\n$Nodes\n1 4 1 4\n3 1 0 4\n1\n2\n3\n4\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n$EndNodes\n$Elements\n2 2 1 2\n2 1 2 1\n2 1 2 3\n3 1 4 1\n1 1 2 3 4\n$EndElements\n$NodeData\n1\n"U"\n1\n0.0\n3\n0\n3\n4\n1 1 0 0\n2 1 0 0\n3 1 0 0\n4 1 0 0\n$EndNodeData\n',
+     'msh_physical_name_twice.msh:7', 'physical group 5 of dimension 2 named a second time ("farfield",')
+# A 2.2 element type 2^32 + 4 (a tetrahedron) and a physical tag 2^32 + 5 (named as 5).
+mesh('msh_tags_wrap.msh', '$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$PhysicalNames\n2\n2 4294967301 "wall"\n3 1 "fluid"\n$EndPhysicalNames\n$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n$EndNodes\n$Elements\n2\n1 4294967300 2 1 1 1 2 3 4\n2 2 2 5 1 1 2 3\n$EndElements\n$NodeData\n1\n"U"\n1\n0.0\n3\n0\n3\n4\n1 1 0 0\n2 1 0 0\n3 1 0 0\n4 1 0 0\n$EndNodeData\n',
+     'msh_tags_wrap.msh:6', 'expected the tag of physical name 1 in 0..2147483647, got 4294967301')
+for _n, _e in [("cgns_mixed_offsets_reuse.cgns", ["cgns_mixed_offsets_reuse.cgns", "element 2: MIXED offset 0, expected 9"]),
+               ("cgns_sol_pointlist.cgns", ["cgns_sol_pointlist.cgns", "FlowSolution on a PointList or PointRange is not read"]),
+               ("cgns_sol_pointrange.cgns", ["cgns_sol_pointrange.cgns", "FlowSolution on a PointList or PointRange is not read"]),
+               ("cgns_two_bases.cgns", ["cgns_two_bases.cgns", "2 CGNSBase_t nodes: one base is read"]),
+               ("cgns_mixed_huge_range.cgns", ["cgns_mixed_huge_range.cgns", "Cells", "2147483647 cells"])]:
+    with open(os.path.join(HERE, "meshes", _n), "rb") as f:
+        mesh(_n, f.read(), *_e)
+
 # 1000 variables of 100,000 nodes in 16 KB (count*value repeats): 1e8 values, 2.2 GiB, which the
 # memory check ignored (bad_alloc, or an out-of-memory kill); refused under a 1 GiB limit by the
 # test bad_input_memory_limit_fields.

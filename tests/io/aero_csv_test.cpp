@@ -116,6 +116,8 @@ TEST(AeroCsv, UnparsableNumberNamesLineAndColumn) {
   EXPECT_EQ(table1Error("alpha_deg,CL,CD,Cm,CSF\n0,0,0.1,,0.01\n"), "cases/aero/x.csv:2: Cm: empty field");
   EXPECT_EQ(table1Error("alpha_deg,CL,CD,Cm,CSF\n0,0,0.1,0,1e999\n"), "cases/aero/x.csv:2: CSF: 1e999 is out of range");
   EXPECT_EQ(table1Error("alpha_deg,CL,CD,Cm,CSF\n0,0,0.1,0\n"), "cases/aero/x.csv:2: expected 5 fields, got 4");
+  // A leading '+' is dropped, but "+-150" is not a number (it was read as -150).
+  EXPECT_EQ(table1Error("alpha_deg,CL,CD,Cm,CSF\n+-150,0,0.1,0,0\n"), "cases/aero/x.csv:2: alpha_deg: cannot read \"+-150\" as a number");
 }
 
 TEST(AeroCsv, MissingUnknownOrRepeatedColumnNamesTheHeaderLine) {

@@ -854,6 +854,22 @@ TEST(BrokenSu2, MeshAndRestart) {
     EXPECT_CONTAINS(inputErrorOf([&] { readSu2(dataFile("mixed.su2"), p); }), "expected 95 rows (one per mesh point), got 94");
   }
   {
+    // A repeated column would replace the first; which one is the field?
+    const std::string text = replaced(csv, "\"PointID\",", "\"PointID\",\"Density\",");
+    const std::string p = t.write("twice.csv", text);
+    EXPECT_CONTAINS(inputErrorOf([&] { readSu2(dataFile("mixed.su2"), p); }), p + ":1: column 'Density' appears twice");
+  }
+  {
+    // A header of many columns is checked against the memory before a column per point is allocated.
+    std::string header = "\"PointID\",\"x\",\"y\",\"z\"";
+    for (int i = 0; i < 20000; ++i) header += ",\"c" + std::to_string(i) + "\"";
+    const std::string p = t.write("wide.csv", header + "\n");
+    ::setenv("ICETRAJ_MEMORY_LIMIT", "1M", 1);
+    const std::string e = inputErrorOf([&] { readSu2(dataFile("mixed.su2"), p); });
+    ::unsetenv("ICETRAJ_MEMORY_LIMIT");
+    EXPECT_CONTAINS(e, p + ":1: the mesh is too large for this machine: 95 nodes and 0 cells with 1.9e+06 field values");
+  }
+  {
     const std::string p = t.write("header.csv", "a,b,c\n");
     EXPECT_CONTAINS(inputErrorOf([&] { readSu2(dataFile("mixed.su2"), p); }), p + ":1: expected a header \"PointID\",\"x\"");
   }

@@ -119,6 +119,21 @@ TEST_F(SurfaceFile, CommittedObjTetrahedron) {
   for (double c : p.centroid) EXPECT_NEAR(c, 0.25, 1e-15);
 }
 
+TEST_F(SurfaceFile, TextWithAByteOrderMarkOrCtrlZIsText) {
+  // An editor's UTF-8 byte-order mark (and DOS's Ctrl-Z end mark) sent an ASCII STL down the binary
+  // path ("truncated binary STL ... 1702130277 triangles") and hid an OBJ's first vertex.
+  const std::string stl = asciiStl(boxFacets(1, 1, 1));
+  for (const std::string& text : {"\xEF\xBB\xBF" + stl, stl + "\x1a", "\xEF\xBB\xBF" + stl + "\x1a\x1a"}) {
+    const TriangleSurface s = readSurface(write("marked.stl", text));
+    EXPECT_EQ(s.triangles.size(), 12u);
+    EXPECT_EQ(s.vertices.size(), 8u);
+  }
+  const TriangleSurface t =
+      readSurface(write("marked.obj", "\xEF\xBB\xBFv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"));
+  EXPECT_EQ(t.vertices.size(), 4u);
+  EXPECT_EQ(t.triangles.size(), 4u);
+}
+
 TEST_F(SurfaceFile, BinaryStlWithSolidHeaderIsReadAsBinary) {
   const std::string bytes = binaryStl(boxFacets(0.5, 0.25, 2.0));
   ASSERT_EQ(bytes.size(), 84u + 50u * 12u);
