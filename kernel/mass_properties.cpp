@@ -245,6 +245,12 @@ MassProperties polyhedron(const TriangleSurface& s, double density) {
   const Vec3 ref{0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2])};
   const double diag2 = (hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
                        (hi[2] - lo[2]) * (hi[2] - lo[2]);
+  // The inertia integrals go as the fifth power of the size: a surface near 1e60 m overflows them
+  // (and its squared diagonal made every triangle look degenerate). Far beyond any fragment.
+  if (!(diag2 <= 1e100))
+    throw InputError("polyhedron: the surface's bounding box (" + std::to_string(lo[0]) + ", " + std::to_string(lo[1]) +
+                     ", " + std::to_string(lo[2]) + ") to (" + std::to_string(hi[0]) + ", " + std::to_string(hi[1]) + ", " +
+                     std::to_string(hi[2]) + ") m is too large to integrate in double precision (a unit error?)");
   checkTopology(s);
 
   // Eberly's integrals of 1, x, y, z, x^2, y^2, z^2, xy, yz, zx over the solid.

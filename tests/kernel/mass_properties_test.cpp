@@ -512,6 +512,19 @@ TEST(MassProperties, InconsistentOrientationIsRejected) {
   EXPECT_NE(msg.find("inconsistently oriented"), std::string::npos) << msg;
 }
 
+TEST(MassProperties, ASurfaceTooLargeForDoublesSaysSo) {
+  // At 1e200 m the squared diagonal overflowed and every triangle was called degenerate.
+  TriangleSurface s = boxSurface(1, 1, 1);
+  for (Vec3& v : s.vertices)
+    for (double& c : v) c *= 1e200;
+  const std::string msg = inputErrorOf([&] { polyhedron(s, 917); });
+  EXPECT_NE(msg.find("too large to integrate in double precision"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find("degenerate"), std::string::npos) << msg;
+  // A 1 km block still integrates (1e3^5 is far from overflow).
+  TriangleSurface km = boxSurface(1000, 1000, 1000);
+  EXPECT_NEAR(polyhedron(km, 1).volume, 1e9, 1e-3);
+}
+
 TEST(MassProperties, DegenerateTrianglesAreRejected) {
   TriangleSurface tet;
   tet.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
