@@ -1,6 +1,10 @@
 #include "io/campaign.hpp"
 
+#include <fcntl.h>
 #include <omp.h>
+#include <spawn.h>
+#include <sys/file.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
@@ -12,10 +16,12 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <initializer_list>
 #include <limits>
@@ -293,11 +299,23 @@ std::string campaignHash(const Case& c) {
   h.loc.file.clear();
   h.output.dir.clear();
   h.output.plots = false;
-  const std::string text = caseToJson(h);
   std::uint64_t x = 0xcbf29ce484222325ULL;  // FNV-1a, 64 bits
-  for (unsigned char ch : text) {
-    x ^= ch;
-    x *= 0x100000001b3ULL;
+  const auto add = [&x](const char* p, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      x ^= static_cast<unsigned char>(p[i]);
+      x *= 0x100000001b3ULL;
+    }
+  };
+  const std::string text = caseToJson(h);
+  add(text.data(), text.size());
+  // The files the case names hold its data too: a resume after the aero table, the mesh or a
+  // surface changed would mix two campaigns' samples (the paths alone are in the JSON).
+  for (const std::string* f : {&c.flowfield.mesh.file, &c.fragment.file, &c.aero.table, &c.stop.impact_surfaces}) {
+    if (f->empty()) continue;
+    std::ifstream in(*f, std::ios::binary);
+    if (!in) continue;  // a mesh still to be generated: its parameters are in the JSON
+    char buf[1 << 16];
+    while (in.read(buf, sizeof buf) || in.gcount() > 0) add(buf, std::size_t(in.gcount()));
   }
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(x));
@@ -648,6 +666,8 @@ Checkpoint readCheckpoint(const fs::path& path) {
     return k;
   } catch (const YAML::Exception& e) {
     throw InputError("cannot resume: " + path.string() + " is not a readable checkpoint (" + e.msg + ")");
+  } catch (const std::exception& e) {  // a folder, an unreadable file: the stream's own message
+    throw InputError("cannot resume: " + path.string() + " is not a readable checkpoint (" + e.what() + ")");
   }
 }
 
@@ -874,6 +894,27 @@ fs::path plotScript() {
   return {};
 }
 
+/// An exclusive flock on <output folder>/.icetraj.lock for as long as it lives: two runs into one
+/// folder would interleave their rows in samples.csv and overwrite each other's checkpoint.
+class FolderLock {
+ public:
+  FolderLock() = default;
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+  ~FolderLock() {
+    if (fd_ >= 0) ::close(fd_);  // closing releases the lock
+  }
+  /// False when another process holds it.
+  bool lock(const fs::path& dir) {
+    fd_ = ::open((dir / ".icetraj.lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (fd_ < 0) return true;  // a folder where no lock file can be made: nothing to guard with
+    return ::flock(fd_, LOCK_EX | LOCK_NB) == 0;
+  }
+
+ private:
+  int fd_ = -1;
+};
+
 /// Removes what an interrupted atomic write leaves (writeFileAtomic's "<name>.tmp.<pid>") in the
 /// output folder and its trajectories/, so that a resumed folder holds what an uninterrupted one does.
 void removeStaleTemporaries(const fs::path& dir) {
@@ -1017,6 +1058,7 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
   std::int64_t kept = 0;
   int prep_status = 0;  // 0 ok, 1 InputError, 2 other error
   std::string prep_message;
+  FolderLock folder_lock;  // held to the end of the run
   if (root && opt.write_outputs) {
     try {
       const std::string what = opt.out_dir ? "--out \"" + dir.string() + "\"" : "output.dir \"" + dir.string() + "\"";
@@ -1024,6 +1066,9 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
       fs::create_directories(dir, ec);
       if (ec) throw InputError(what + ": cannot create the output folder: " + ec.message() + " (" + where(c) + ")");
       if (!fs::is_directory(dir)) throw InputError(what + ": exists and is not a folder (" + where(c) + ")");
+      if (!folder_lock.lock(dir))
+        throw InputError(what + " is in use by another icetraj-batch run (it holds " + (dir / ".icetraj.lock").string() +
+                         "); give this run another folder (" + where(c) + ")");
       const fs::path csv = dir / "samples.csv";
       bool resuming = false;
       if (opt.resume) {
@@ -1070,6 +1115,24 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
         ck.samples_done = kept;
         writeFileAtomic(checkpoint_path, checkpointJson(ck));
       } else {
+        if (!opt.resume && !opt.overwrite && fs::exists(checkpoint_path)) {
+          // A forgotten --resume must not throw an interrupted campaign's samples away.
+          std::optional<Checkpoint> old;
+          try {
+            old = readCheckpoint(checkpoint_path);
+          } catch (const std::exception&) {  // unreadable: nothing that could be resumed
+          }
+          if (old && !old->complete && old->samples_done > 0)
+            throw InputError(what + " holds an interrupted campaign (" + std::to_string(old->samples_done) + " of " +
+                             std::to_string(old->samples_requested) +
+                             " samples done): pass --resume to complete it, or --overwrite to start over (" + where(c) +
+                             ")");
+        }
+        // A previous run's own outputs go, so that none of them (a footprint, a trajectory or plot
+        // of a run with more samples) is mistaken for this run's. Other files stay.
+        removeStaleTemporaries(dir);
+        for (const char* f : {"samples.csv", "summary.json", "footprint.csv", "impacts.vtu"}) fs::remove(dir / f, ec);
+        for (const char* d : {"trajectories", "plots"}) fs::remove_all(dir / d, ec);
         // The checkpoint first: a kill between the two leaves a checkpoint and no samples.csv (or
         // an old one that --resume checks), never a new samples.csv that --resume must refuse.
         ck.samples_done = 0;
@@ -1381,9 +1444,26 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
       if (script.empty()) {
         std::fprintf(stderr, "icetraj: warning: icetraj-plot not found next to the program; no plots\n");
       } else {
-        const std::string cmd = "'" + script.string() + "' '" + c.output.dir + "'" + (opt.quiet ? " >/dev/null 2>&1" : "");
-        if (std::system(cmd.c_str()) != 0)
-          std::fprintf(stderr, "icetraj: warning: plotting failed (%s); the data files are complete\n", cmd.c_str());
+        // Run as an argument list, not through a shell: the folder name is the user's (a quote in
+        // it would have ended the shell word, and what followed would have run as a command).
+        const std::string prog = script.string(), out_dir = c.output.dir;
+        posix_spawn_file_actions_t fa;
+        posix_spawn_file_actions_init(&fa);
+        if (opt.quiet) {
+          posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+          posix_spawn_file_actions_adddup2(&fa, 1, 2);
+        }
+        char* argv[] = {const_cast<char*>(prog.c_str()), const_cast<char*>(out_dir.c_str()), nullptr};
+        pid_t pid = 0;
+        int status = -1;
+        const int rc = posix_spawn(&pid, prog.c_str(), &fa, nullptr, argv, environ);
+        posix_spawn_file_actions_destroy(&fa);
+        if (rc == 0)
+          while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+          }
+        if (rc != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+          std::fprintf(stderr, "icetraj: warning: plotting failed (%s %s); the data files are complete\n", prog.c_str(),
+                       out_dir.c_str());
       }
     }
   }

@@ -33,6 +33,10 @@ struct CampaignOptions {
   /// rows stay, the rest is computed, and every output equals an uninterrupted run's. Refused
   /// (InputError) when the checkpoint names another case, seed, sample count or sampling.
   bool resume = false;
+  /// Start over in an output folder that holds an interrupted campaign (a checkpoint that is not
+  /// complete). Without it (and without resume) such a run is refused, so that a forgotten
+  /// --resume does not throw the interrupted run's samples away.
+  bool overwrite = false;
   /// Share the samples among MPI ranks when the program runs under mpirun (MpiEnvironment).
   bool distributed = true;
 };

@@ -517,8 +517,10 @@ void parseAtmosphere(const Ctx& ctx, const Val& v, Case& c) {
   m.allowOnly({"pressure_altitude", "temperature", "density"});
   if (const Val* p = m.find("pressure_altitude")) {
     c.pressure_altitude = readQuantity(ctx, *p, kLength);
-    if (c.pressure_altitude < -5000.0 || c.pressure_altitude > 86000.0)
-      fail(ctx, p->path, p->line, "must be within -5 km to 86 km (the ISA), got " + describe(p->node));
+    // The range kernel::isaAtmosphere models (troposphere and the lower stratosphere): checked here
+    // so that the error names the case file's line.
+    if (!(c.pressure_altitude >= -610.0 && c.pressure_altitude <= 20000.0))
+      fail(ctx, p->path, p->line, "must be within -610 m to 20 km (the ISA model's range), got " + describe(p->node));
   }
   if (const Val* p = m.find("temperature")) {
     const double t = readQuantity(ctx, *p, kTemperature);

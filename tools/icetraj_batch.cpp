@@ -80,6 +80,8 @@ int main(int argc, char** argv) {
   app.add_flag("--resume", opt.resume,
                "complete the interrupted campaign in the output directory (same case and seed): kept samples "
                "stay, outputs equal an uninterrupted run");
+  app.add_flag("--overwrite", opt.overwrite,
+               "start over even when the output directory holds an interrupted campaign (whose samples are lost)");
   app.footer(icetraj::io::MpiEnvironment::compiled()
                  ? "Distributed: mpirun -np N icetraj-batch CASE.yaml shares the samples among N processes; rank 0 writes."
                  : "This build has no MPI support (configure with -DICETRAJ_ENABLE_MPI=ON for mpirun).");

@@ -4,6 +4,7 @@
 #include "io/campaign.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -985,6 +986,63 @@ TEST(CampaignResume, RefusesAnotherCaseSeedOrSampleCount) {
     EXPECT_NE(std::string(err.what()).find("sample 1 computes differently from its row in samples.csv"), std::string::npos)
         << err.what();
   }
+}
+
+TEST(CampaignResume, TheCaseHashCoversTheFilesTheCaseNames) {
+  // A resume after the aero table (or the mesh, a surface) changed mixed two campaigns' samples:
+  // only the file's path was hashed.
+  Case c = parseCase(stripMc(100, "random", "", 0), "t.yaml");
+  const fs::path d = freshDir("resume_hash_files");
+  const fs::path table = d / "table.csv";
+  std::ofstream(table) << "alpha_deg,CL,CD,Cm,CSF\n0,0,1.2,0,0\n";
+  c.aero.table = table.string();
+  const std::string h0 = campaignHash(c);
+  EXPECT_EQ(campaignHash(c), h0);
+  std::ofstream(table) << "alpha_deg,CL,CD,Cm,CSF\n0,0,3.6,0,0\n";
+  EXPECT_NE(campaignHash(c), h0);
+  std::ofstream(table) << "alpha_deg,CL,CD,Cm,CSF\n0,0,1.2,0,0\n";
+  EXPECT_EQ(campaignHash(c), h0);
+}
+
+TEST(CampaignResume, AFreshRunKeepsAnInterruptedCampaignUnlessToldToOverwrite) {
+  const Case c = parseCase(stripMc(1000, "random", "", 3), "t.yaml");
+  const fs::path d = freshDir("resume_forgotten");
+  runCampaign(c, writing(d, 2, 64));
+  interrupt(d, 400, 400);
+  // A forgotten --resume: refused, and the folder is left as it was.
+  std::string e = inputErrorOf(c, writing(d, 2, 64));
+  EXPECT_NE(e.find("holds an interrupted campaign (400 of 1000 samples done): pass --resume to complete it, or "
+                   "--overwrite to start over"),
+            std::string::npos)
+      << e;
+  const std::string kept = slurp(d / "samples.csv");
+  EXPECT_EQ(std::count(kept.begin(), kept.end(), '\n'), 401);  // the header and the 400 rows
+  // --overwrite starts over; the previous run's own outputs go (its 3 trajectories, with a
+  // 1-trajectory run now), other files stay.
+  std::ofstream(d / "notes.txt") << "mine\n";
+  CampaignOptions o = writing(d, 2, 64);
+  o.overwrite = true;
+  const Case one = parseCase(stripMc(1000, "random", "", 1), "t.yaml");
+  runCampaign(one, o);
+  EXPECT_TRUE(fs::exists(d / "trajectories" / "sample_0.csv"));
+  EXPECT_FALSE(fs::exists(d / "trajectories" / "sample_2.csv"));
+  EXPECT_TRUE(fs::exists(d / "notes.txt"));
+  // A complete campaign is simply run again.
+  EXPECT_EQ(runCampaign(c, writing(d, 2, 64)).samples.size(), 1000u);
+}
+
+TEST(CampaignResume, TwoRunsCannotShareAnOutputFolder) {
+  // Two runs into one folder interleaved their rows in samples.csv; the second is now refused.
+  const Case c = parseCase(stripMc(200, "random", "", 0), "t.yaml");
+  const fs::path d = freshDir("resume_lock");
+  const int fd = ::open((d / ".icetraj.lock").c_str(), O_CREAT | O_RDWR, 0644);  // the other run's lock
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const std::string e = inputErrorOf(c, writing(d, 2, 64));
+  EXPECT_NE(e.find("is in use by another icetraj-batch run"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(d / "samples.csv"));
+  ::close(fd);  // the other run ends: this one may go
+  EXPECT_EQ(runCampaign(c, writing(d, 2, 64)).samples.size(), 200u);
 }
 
 // ---- a real run, killed and resumed ---------------------------------------------------------
