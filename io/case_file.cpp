@@ -926,6 +926,15 @@ void parseIntegration(const Ctx& ctx, const Val& v, Case& c) {
     fail(ctx, p->path, p->line,
          "integration.dt (" + fmtNum(in.dt) + " s) must not exceed integration.t_max (" + fmtNum(in.t_max) + " s)");
   }
+  // A trajectory without a stop plane runs to t_max: t_max 1e300 s is a run that never ends, and
+  // a step count beyond 1e9 (minutes per trajectory) is a unit slip, not a study.
+  if (in.t_max / in.dt > 1e9) {
+    const Val* p = m.find("t_max") ? m.find("t_max") : m.find("dt");
+    const int line = p ? p->line : 0;
+    fail(ctx, p ? p->path : std::string("integration"), line,
+         "integration.t_max / integration.dt is " + fmtNum(in.t_max / in.dt) + " steps per trajectory (at most 1e9: " +
+             "check the units of dt and t_max)");
+  }
 }
 
 void parseStop(Ctx& ctx, const Val& v, Case& c) {

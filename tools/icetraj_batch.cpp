@@ -123,6 +123,15 @@ int main(int argc, char** argv) {
     // Every rank refuses the same input; one message is enough.
     if (mpi.rank() == 0) std::fprintf(stderr, "icetraj-batch: error: %s\n", e.what());
     return 2;
+  } catch (const std::bad_alloc&) {
+    // What the up-front memory checks cannot bound: the points of the recorded trajectories
+    // (output.trajectories, one per step), or a process limit below the machine's memory.
+    std::fprintf(stderr,
+                 "icetraj-batch: error%s: out of memory (%s): fewer output.trajectories, a larger integration.dt or "
+                 "fewer monte_carlo.samples; the samples finished so far are in the output folder (--resume)\n",
+                 mpi.size() > 1 ? (" (rank " + std::to_string(mpi.rank()) + ")").c_str() : "", case_file.c_str());
+    mpi.abortAll(1);
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "icetraj-batch: error%s: %s\n",
                  mpi.size() > 1 ? (" (rank " + std::to_string(mpi.rank()) + ")").c_str() : "", e.what());
