@@ -10,6 +10,7 @@
 #include <system_error>
 #include <vector>
 
+#include "io/readers/reader_util.hpp"
 #include "kernel/error.hpp"
 
 namespace icetraj::io {
@@ -98,8 +99,7 @@ CsvColumns readColumns(std::istream& in, const std::string& source, const std::v
       const std::size_t k = std::size_t(column_of[f]);
       std::string_view t = fields[f];
       if (t.empty()) fail(source, lineno, want[k] + ": empty field");
-      // a leading '+' of a number, not of "+-150" (which from_chars would then read as -150)
-      std::string_view num = t.size() > 1 && t[0] == '+' && t[1] != '-' && t[1] != '+' ? t.substr(1) : t;
+      const std::string_view num = detail::withoutPlus(t);
       double v = 0.0;
       const auto [ptr, ec] = std::from_chars(num.data(), num.data() + num.size(), v);
       if (ec == std::errc::result_out_of_range)

@@ -521,7 +521,7 @@ void GmshReader::data(bool nodes) {
 
 mesh::RawMesh GmshReader::read() {
   bool have_format = false;
-  std::map<std::string, std::size_t> section_at;  // where each once-only section began
+  detail::FirstPositions sections;  // where each once-only section began
   while (!t_.atEnd()) {
     std::size_t at = 0;
     std::string_view tok = t_.token(&at);
@@ -531,10 +531,7 @@ mesh::RawMesh GmshReader::read() {
     // Sections that a file has once: a second $Nodes or $Elements would be appended to (or
     // renumber) the first; a second $MeshFormat could switch the format mid-file.
     if (name == "MeshFormat" || name == "PhysicalNames" || name == "Entities" || name == "Nodes" || name == "Elements") {
-      auto [it, fresh] = section_at.emplace(name, at);
-      if (!fresh)
-        t_.failAt(at, "$" + name + " given a second time (first on line " + std::to_string(t_.lineOf(it->second)) +
-                          "; a mesh file has one)");
+      sections.note(t_, at, name, "$" + name, "a mesh file has one");
     }
     if (name == "MeshFormat") {
       meshFormat();

@@ -141,8 +141,7 @@ void failByte(const std::string& path, std::int64_t byte, const std::string& msg
 void fail(const std::string& path, const std::string& msg) { throw InputError(path + ": " + msg); }
 
 bool parseDouble(std::string_view s, double& v) {
-  // A leading '+' of a number, not of "+-150" (which from_chars would then read as -150).
-  if (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);
+  s = withoutPlus(s);
   if (s.empty()) return false;
   const char* end = s.data() + s.size();
   auto [p, ec] = std::from_chars(s.data(), end, v);
@@ -161,7 +160,7 @@ bool parseDouble(std::string_view s, double& v) {
 }
 
 bool parseInt(std::string_view s, std::int64_t& v) {
-  if (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);  // as parseDouble
+  s = withoutPlus(s);
   if (s.empty()) return false;
   const char* end = s.data() + s.size();
   auto [p, ec] = std::from_chars(s.data(), end, v);

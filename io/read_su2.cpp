@@ -46,20 +46,28 @@ class Su2Reader {
     at = t_.size();
     return false;
   }
+  /// Calls f(word) for each whitespace-separated word of one line.
+  template <class F>
+  static void forEachWord(std::string_view line, F&& f) {
+    const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+    std::size_t p = 0;
+    while (p < line.size()) {
+      while (p < line.size() && space(line[p])) ++p;
+      if (p >= line.size()) break;
+      const std::size_t b = p;
+      while (p < line.size() && !space(line[p])) ++p;
+      f(line.substr(b, p - b));
+    }
+  }
   /// Integers on one line.
   void lineInts(std::string_view line, std::size_t at, std::vector<std::int64_t>& out) {
     out.clear();
-    std::size_t p = 0;
-    while (p < line.size()) {
-      while (p < line.size() && (line[p] == ' ' || line[p] == '\t')) ++p;
-      if (p >= line.size()) break;
-      std::size_t b = p;
-      while (p < line.size() && line[p] != ' ' && line[p] != '\t') ++p;
+    forEachWord(line, [&](std::string_view w) {
       std::int64_t v = 0;
-      if (!detail::parseInt(line.substr(b, p - b), v))
-        t_.failAt(at, "expected integers (element type and node indices), got " + detail::quoteToken(line.substr(b, p - b)));
+      if (!detail::parseInt(w, v))
+        t_.failAt(at, "expected integers (element type and node indices), got " + detail::quoteToken(w));
       out.push_back(v);
-    }
+    });
   }
   std::int64_t countOf(std::string_view value, std::size_t at, std::string_view key) {
     std::int64_t n = 0;
@@ -115,21 +123,16 @@ mesh::RawMesh Su2Reader::read() {
   bool have_elem = false;
   std::string_view line, key, value;
   std::size_t at = 0;
-  // Line of each section's keyword: a second NDIME, NELEM, NPOIN or NMARK would append to (or redefine) the
-  // first one's data, so it is an error naming both lines.
-  constexpr std::size_t kUnseen = std::size_t(-1);
-  std::size_t ndime_at = kUnseen, nelem_at = kUnseen, npoin_at = kUnseen, nmark_at = kUnseen;
-  auto once = [&](std::size_t& first_at, std::string_view kw) {
-    if (first_at != kUnseen)
-      t_.failAt(at, std::string(kw) + "= given a second time (first on line " + std::to_string(t_.lineOf(first_at)) +
-                        "; a single-zone SU2 mesh has one)");
-    first_at = at;
+  // A second NDIME, NELEM, NPOIN or NMARK would append to (or redefine) the first one's data.
+  detail::FirstPositions sections;
+  auto once = [&](std::string_view kw) {
+    sections.note(t_, at, std::string(kw), std::string(kw) + "=", "a single-zone SU2 mesh has one");
   };
   while (nextLine(line, at)) {
     if (!keyValue(line, key, value))
       t_.failAt(at, "expected a keyword such as NDIME=, NELEM=, NPOIN= or NMARK=, got " + detail::quoteToken(line));
     if (key == "NDIME") {
-      once(ndime_at, key);
+      once(key);
       const std::int64_t d = countOf(value, at, key);
       if (d != 2 && d != 3) t_.failAt(at, "expected NDIME= 2 or 3, got " + detail::quoteToken(value));
       ndime = int(d);
@@ -138,7 +141,7 @@ mesh::RawMesh Su2Reader::read() {
     } else if (key == "IZONE") {
       // Single zone: nothing to do.
     } else if (key == "NELEM") {
-      once(nelem_at, key);
+      once(key);
       const std::int64_t n = countOf(value, at, key);
       detail::checkMeshMemory(t_, at, std::int64_t(raw.points.size() / 3), n);
       for (std::int64_t i = 0; i < n; ++i) {
@@ -150,7 +153,7 @@ mesh::RawMesh Su2Reader::read() {
       elem_at_.clear();
       have_elem = true;
     } else if (key == "NPOIN") {
-      once(npoin_at, key);
+      once(key);
       npoin_ = countOf(value, at, key);
       if (ndime == 0) t_.failAt(at, "NPOIN= before NDIME= (expected the dimension first)");
       detail::checkMeshMemory(t_, at, npoin_, std::int64_t(cells.size()));
@@ -161,13 +164,8 @@ mesh::RawMesh Su2Reader::read() {
           t_.failAt(at, "expected point " + std::to_string(i) + " of NPOIN= " + std::to_string(npoin_) + ", got end of file");
         // The point's own line: NDIME coordinates and an optional index (a short line must not take
         // its last coordinate from the next one).
-        std::size_t p = 0, k = 0;
-        while (p < line.size()) {
-          while (p < line.size() && (line[p] == ' ' || line[p] == '\t' || line[p] == '\r')) ++p;
-          if (p >= line.size()) break;
-          std::size_t e = p;
-          while (e < line.size() && !(line[e] == ' ' || line[e] == '\t' || line[e] == '\r')) ++e;
-          const std::string_view tok = line.substr(p, e - p);
+        std::size_t k = 0;
+        forEachWord(line, [&](std::string_view tok) {
           double v = 0;
           if (k < std::size_t(ndime)) {
             if (!detail::parseDouble(tok, v) || !std::isfinite(v))
@@ -179,15 +177,14 @@ mesh::RawMesh Su2Reader::read() {
                               " coordinates and an optional index, got more values");
           }
           ++k;
-          p = e;
-        }
+        });
         if (k < std::size_t(ndime))
           t_.failAt(at, "point " + std::to_string(i) + ": expected " + std::to_string(ndime) + " coordinates, got " +
                             std::to_string(k));
         if (ndime == 2) raw.points.push_back(0.0);
       }
     } else if (key == "NMARK") {
-      once(nmark_at, key);
+      once(key);
       const std::int64_t nm = countOf(value, at, key);
       for (std::int64_t m = 0; m < nm; ++m) {
         if (!nextLine(line, at) || !keyValue(line, key, value) || key != "MARKER_TAG")

@@ -45,12 +45,7 @@ std::int64_t binaryInt(const char* p, std::string_view type) {
   if (type == "short") return detail::loadOrdered<std::int16_t>(p, true);
   if (type == "unsigned_int") return detail::loadOrdered<std::uint32_t>(p, true);
   if (type == "int") return detail::loadOrdered<std::int32_t>(p, true);
-  if (type == "float" || type == "double") {
-    // Integers stored as floating point: only a whole number an int64 holds converts; anything
-    // else becomes -1, which every caller refuses as out of range (a node index, an offset).
-    const double d = type == "float" ? double(detail::loadOrdered<float>(p, true)) : detail::loadOrdered<double>(p, true);
-    return std::fabs(d) <= 9007199254740992.0 && d == std::floor(d) ? std::int64_t(d) : -1;
-  }
+  // float and double: ints() reads them with binaryValue() and checks they are whole numbers
   return std::int64_t(detail::loadOrdered<std::uint64_t>(p, true));
 }
 
@@ -146,13 +141,15 @@ class VtkReader {
       const bool real = type == "float" || type == "double";
       for (std::size_t i = 0; i < count; ++i) {
         const char* q = p + i * std::size_t(a.size);
-        if (real) {  // integers stored as floating point: whole numbers only
-          const double d = binaryValue(q, type);
-          if (!(std::fabs(d) <= 9007199254740992.0) || d != std::floor(d))
-            t_.failByteAt(t_.pos + i * std::size_t(a.size),
-                          what + ": value " + std::to_string(i) + " is " + detail::numberText(d) + ", expected an integer");
+        if (!real) {
+          v[i] = binaryInt(q, type);
+          continue;
         }
-        v[i] = binaryInt(q, type);
+        const double d = binaryValue(q, type);  // an integer stored as floating point: whole numbers only
+        if (!detail::isWholeNumber(d, detail::kExactIntegerLimit))
+          t_.failByteAt(t_.pos + i * std::size_t(a.size),
+                        what + ": value " + std::to_string(i) + " is " + detail::numberText(d) + ", expected an integer");
+        v[i] = std::int64_t(d);
       }
       t_.pos += count * std::size_t(a.size);
     } else {
@@ -191,16 +188,12 @@ class VtkReader {
   std::vector<std::int64_t> types_;
   ArrayAt types_at_;
   std::map<std::string, mesh::Field> point_data_, cell_data_;
-  std::map<std::string, std::size_t> point_at_, cell_at_;  // where each array began
+  detail::FirstPositions point_at_, cell_at_;  // where each array began
 
   /// Remembers where array `name` of point or cell data began; a second array of that name
   /// (a repeated VECTORS, a second POINT_DATA block, a FIELD array named like one) is an error.
   void noteArray(bool points, const std::string& name, std::size_t at) {
-    auto& where = points ? point_at_ : cell_at_;
-    auto [it, fresh] = where.emplace(name, at);
-    if (!fresh)
-      t_.failAt(at, std::string(points ? "POINT_DATA" : "CELL_DATA") + " array '" + name +
-                        "' given a second time (first on line " + std::to_string(t_.lineOf(it->second)) + ")");
+    (points ? point_at_ : cell_at_).note(t_, at, name, std::string(points ? "POINT_DATA" : "CELL_DATA") + " array '" + name + "'");
   }
 };
 
@@ -239,33 +232,25 @@ mesh::RawMesh VtkReader::read() {
     t_.failAt(at, "expected DATASET UNSTRUCTURED_GRID, got " + detail::quoteToken(ds) + " (only unstructured grids are read)");
   t_.restOfLine();
 
-  bool have_types = false;
   // Where POINTS, CELLS and CELL_TYPES began: a dataset has one of each (a second one would silently
   // replace the first, whose counts the attributes may have been checked against).
-  constexpr std::size_t kUnseen = std::size_t(-1);
-  std::size_t points_at = kUnseen, cells_at = kUnseen, types_at = kUnseen;
-  auto once = [&](std::size_t& first_at) {
-    if (first_at != kUnseen)
-      t_.failAt(at, std::string(kw) + " given a second time (first on line " + std::to_string(t_.lineOf(first_at)) +
-                        "; an unstructured grid has one)");
-    first_at = at;
-  };
+  detail::FirstPositions sections;
+  auto once = [&] { sections.note(t_, at, std::string(kw), std::string(kw), "an unstructured grid has one"); };
   while (!t_.atEnd()) {
     kw = t_.token(&at);
     if (kw == "POINTS") {
-      once(points_at);
+      once();
       readPoints();
     } else if (kw == "CELLS") {
-      once(cells_at);
+      once();
       readCells();
     } else if (kw == "CELL_TYPES") {
-      once(types_at);
+      once();
       readCellTypes();
-      have_types = true;
     } else if (kw == "POINT_DATA" || kw == "CELL_DATA") {
       const bool pts = kw == "POINT_DATA";
       // The count is checked against the POINTS or CELL_TYPES count, which must be known.
-      if (pts ? points_at == kUnseen : types_at == kUnseen)
+      if (!sections.has(pts ? "POINTS" : "CELL_TYPES"))
         t_.failAt(at, std::string(kw) + " before " + (pts ? "POINTS" : "CELL_TYPES") + " (expected the " +
                           (pts ? "points" : "cell types") + " first)");
       const std::size_t n = count(pts ? "the POINT_DATA count" : "the CELL_DATA count");
@@ -285,7 +270,7 @@ mesh::RawMesh VtkReader::read() {
   }
   if (points_.empty()) t_.failAt(t_.size(), "expected a POINTS section, got end of file");
   if (!have_cells_) t_.failAt(t_.size(), "expected a CELLS section, got end of file");
-  if (!have_types) t_.failAt(t_.size(), "expected a CELL_TYPES section, got end of file");
+  if (!sections.has("CELL_TYPES")) t_.failAt(t_.size(), "expected a CELL_TYPES section, got end of file");
   mesh::RawMesh raw;
   raw.source = t_.path();
   assemble(raw);
@@ -516,7 +501,7 @@ void VtkReader::assemble(mesh::RawMesh& raw) {
     if (it != cell_data_.end() && it->second.components == 1) {
       for (std::size_t k = 0; k < it->second.values.size(); ++k) {
         const double v = it->second.values[k];
-        if (!(std::fabs(v) <= 2147483647.0) || v != std::floor(v))  // a label, not a value to truncate or overflow
+        if (!detail::isWholeNumber(v, INT32_MAX))  // a label, not a value to truncate or overflow
           t_.failAt(cell_at_.at(nm), std::string("CELL_DATA '") + nm + "': value " +
                                                                    std::to_string(k) + " is " + detail::numberText(v) +
                                                                    ", expected an integer boundary label");

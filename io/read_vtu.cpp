@@ -564,7 +564,7 @@ std::vector<std::int64_t> VtuReader::ints(const ArrayRef& a, std::int64_t expect
       // int64 holds, not truncated or converted out of range.
       for (std::size_t i = 0; i < v.size(); ++i) {
         const double d = valueAt<double>(bytes.data() + i * std::size_t(sz), a.type, big_);
-        if (!(std::fabs(d) <= 9007199254740992.0) || d != std::floor(d))
+        if (!detail::isWholeNumber(d, detail::kExactIntegerLimit))
           failArray(a, what + ": value " + std::to_string(i) + " is " + detail::numberText(d) + ", expected an integer");
         v[i] = std::int64_t(d);
       }
@@ -668,7 +668,7 @@ mesh::RawMesh VtuReader::read() {
     if (it != cell_fields.end() && it->second.components == 1) {
       for (std::size_t k = 0; k < it->second.values.size(); ++k) {
         const double v = it->second.values[k];
-        if (!(std::fabs(v) <= 2147483647.0) || v != std::floor(v))  // a label, not a value to truncate or overflow
+        if (!detail::isWholeNumber(v, INT32_MAX))  // a label, not a value to truncate or overflow
           t_.failAt(pieces_.front().at, std::string("CellData '") + nm + "': value " + std::to_string(k) + " is " +
                                             detail::numberText(v) + ", expected an integer boundary label");
         labels.push_back(std::int64_t(v));

@@ -15,6 +15,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "io/readers/reader_util.hpp"
 #include "kernel/error.hpp"
 
 namespace icetraj::io {
@@ -57,8 +58,7 @@ bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' ||
 /// Parse all of `tok` as a finite double; nullopt-like failure is reported by the caller's message.
 enum class NumStatus { Ok, Bad, NonFinite };
 NumStatus parseDouble(std::string_view tok, double& out) {
-  // from_chars rejects a leading '+'; "+-1" must stay rejected, not become -1
-  if (tok.size() > 1 && tok[0] == '+' && tok[1] != '-' && tok[1] != '+') tok.remove_prefix(1);
+  tok = detail::withoutPlus(tok);
   if (tok.empty()) return NumStatus::Bad;
   const auto [end, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), out);
   if (ec == std::errc::result_out_of_range) return NumStatus::NonFinite;

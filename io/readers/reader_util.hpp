@@ -39,6 +39,17 @@ bool parseInt(std::string_view s, std::int64_t& v);
 /// Text of `s` shortened for a message: 'abc' or 'abcdefgh...' .
 std::string quoteToken(std::string_view s);
 
+/// s without the '+' of "+1.5": from_chars rejects a leading '+', and dropping the '+' of "+-150"
+/// would turn it into -150.
+inline std::string_view withoutPlus(std::string_view s) {
+  return s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+' ? s.substr(1) : s;
+}
+
+/// A whole number of magnitude at most `limit`: an integer stored as floating point (connectivity,
+/// a boundary label) that converts to int64 exactly, not truncated (3.9) or out of range (1e300, nan).
+inline bool isWholeNumber(double v, double limit) { return std::fabs(v) <= limit && v == std::floor(v); }
+constexpr double kExactIntegerLimit = 9007199254740992.0;  // 2^53
+
 /// A number for a message: the shortest text that reads back to v ("3.9", "1e+300", "nan").
 inline std::string numberText(double v) {
   if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
@@ -129,6 +140,24 @@ class Text {
   std::string path_;
   std::string data_;
   char extra_sep_ = ' ';
+};
+
+/// Where each section (or named array) that a file holds once began. A second note() of a key is
+/// an error at its position naming the first's line: "<what> given a second time (first on line N;
+/// <why>)", or "(first on line N)" without a why.
+class FirstPositions {
+ public:
+  void note(const Text& t, std::size_t at, const std::string& key, const std::string& what, const char* why = nullptr) {
+    auto [it, fresh] = at_.emplace(key, at);
+    if (!fresh)
+      t.failAt(at, what + " given a second time (first on line " + std::to_string(t.lineOf(it->second)) +
+                       (why ? std::string("; ") + why : std::string()) + ")");
+  }
+  bool has(const std::string& key) const { return at_.count(key) != 0; }
+  std::size_t at(const std::string& key) const { return at_.at(key); }
+
+ private:
+  std::map<std::string, std::size_t> at_;
 };
 
 /// A count read from the file must fit in what is left of it (`bytes_each` at least per item), so
