@@ -44,10 +44,12 @@ Fixture& fixture() {
 void meshCounters(benchmark::State& st) { icetraj::bench::memoryCounters(st, fixture()); }
 
 // (a) The walk: particles on straight lines through the cube (reflected at its faces), sampled
-// in tiles of 128 lanes through MeshFlowField::sample with their cell hints and Newton starts (FlowQuery::xi), as the integrator
-// does once per RK4 stage. Args: step in % of the cell size; 0 = 4096 particles scattered over
-// the whole mesh in random directions (the worst case for the caches), 1 = a stream of 1024
-// released in a 0.05-wide cube flying roughly along +x (fragments shed from one place).
+// in tiles of 128 lanes through MeshFlowField::sample with their cell hints, Newton starts
+// (FlowQuery::xi) and lane cache (FlowQuery::cache), as the integrator does once per RK4 stage.
+// Args: step in % of the cell size; 0 = 4096 particles scattered over the whole mesh in random
+// directions (the worst case for the caches), 1 = a stream of 1024 released in a 0.05-wide cube
+// flying roughly along +x (fragments shed from one place); cache 1 = with the lane cache (what
+// the integrator does), 0 = without (every query reads the mesh: what a caller without one gets).
 void BM_WalkTrajectories(benchmark::State& st) {
   const Fixture& f = fixture();
   const double h = 1.0 / f.n, step = h * double(st.range(0)) / 100.0;
@@ -61,6 +63,10 @@ void BM_WalkTrajectories(benchmark::State& st) {
   std::vector<std::uint8_t> act(n_lanes, 1), flag(n_lanes);
   std::vector<std::int32_t> cell(n_lanes, -1);
   std::vector<double> xi(3 * n_lanes, std::nan(""));  // Newton's starts, as the integrator keeps them
+  // The field's per-lane cache, as the integrator keeps it (FlowQuery::cache); Arg 2 = 0 runs
+  // without it (every query reads the mesh).
+  const bool cached = st.range(2) != 0;
+  std::vector<double> cache(f.flow->laneCacheColumns() * n_lanes, 0.0);
   for (std::size_t i = 0; i < n_lanes; ++i) {
     x[i] = f.points[i][0], y[i] = f.points[i][1], z[i] = f.points[i][2];
     double a = G(rng), b = G(rng), c = G(rng);
@@ -80,6 +86,7 @@ void BM_WalkTrajectories(benchmark::State& st) {
     q.cell = cell.data() + i0;
     for (int a = 0; a < 3; ++a) q.xi[a] = xi.data() + a * n_lanes + i0;
     q.flag = flag.data() + i0;
+    if (cached) q.cache = cache.data() + i0 * f.flow->laneCacheColumns();  // (i0: whole blocks)
     f.flow->sample(q);
   };
   for (std::size_t i0 = 0; i0 < n_lanes; i0 += kTile) tile(i0);  // first location (cold), untimed
@@ -254,8 +261,8 @@ void BM_MissCount(benchmark::State& st) {
 }  // namespace
 
 BENCHMARK(BM_WalkTrajectories)
-    ->ArgsProduct({{5, 25, 100}, {0, 1}})
-    ->ArgNames({"step_pct", "stream"})
+    ->ArgsProduct({{5, 25, 100}, {0, 1}, {1, 0}})
+    ->ArgNames({"step_pct", "stream", "cache"})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ColdBvh)->Arg(0)->Arg(1);
 BENCHMARK(BM_BvhTraversalOnly);

@@ -124,6 +124,10 @@ class ParticleBatch {
   // 3 * np_: the parametric coordinates in cell_ (FlowQuery::xi); after a scalar path moved cell_
   // they may belong to another cell, which costs Newton a worse start, never a wrong answer.
   std::vector<double> xi_, xi_stage_;
+  // The flowfield's per-lane store (FlowQuery::cache): sized and zeroed at the first step with a
+  // field that asks for one, and again when another field (FlowField::id) steps this batch.
+  std::vector<double> flow_cache_;
+  std::uint64_t flow_cache_owner_ = 0;
   std::vector<std::uint32_t> reloc_;  // np_: lanes whose switch is relocated this step
   std::vector<double> reloc_ws_;      // their compact columns (integrator.cpp, relocateUniformLanes)
   std::int64_t steps_ = 0;

@@ -1,10 +1,21 @@
 #include "kernel/flowfield.hpp"
 
+#include <atomic>
 #include <cmath>
 
 #include "kernel/error.hpp"
 
 namespace icetraj::kernel {
+
+namespace {
+std::uint64_t nextFlowFieldId() {
+  static std::atomic<std::uint64_t> next{1};
+  return next.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+FlowField::FlowField() : id_(nextFlowFieldId()) {}
+FlowField::FlowField(const FlowField&) : id_(nextFlowFieldId()) {}
 
 PointSample samplePoint(const FlowField& field, const Vec3& p, std::int32_t* cell) {
   double x = p[0], y = p[1], z = p[2];

@@ -9,6 +9,9 @@
 
 namespace icetraj::kernel {
 
+/// Lanes per block of FlowQuery::cache.
+inline constexpr std::size_t kFlowCacheBlock = 4;
+
 /// What a flowfield reports for a lane, besides the velocity.
 enum FlowFlag : std::uint8_t {
   kFlowOk = 0,
@@ -34,12 +37,23 @@ struct FlowQuery {
   /// cell centre (NaN: at the centre); a point moving a little converges in fewer iterations.
   double* xi[3] = {nullptr, nullptr, nullptr};
   std::uint8_t* flag = nullptr; // out: FlowFlag per lane
+  /// in/out, optional: a per-lane store the field keeps between queries of the same lanes (a mesh
+  /// field keeps the lane's cell there, so that the next query in that cell reads no mesh data).
+  /// Blocks of kFlowCacheBlock lanes, each laneCacheColumns() columns of kFlowCacheBlock doubles:
+  /// column k of lane i at cache[(i / B) * B * columns + B * k + i % B], B = kFlowCacheBlock (one
+  /// contiguous stream, vector loads of a column); ceil(n / B) whole blocks. Zero-filled before
+  /// the first query; only the field that filled it may read it (FlowField::id). A query of lanes
+  /// from i0 of a longer set passes the block of i0, which must then be a multiple of B.
+  double* cache = nullptr;
 };
 
 /// Air velocity (and optionally density) in the airplane frame. Implementations must be safe
 /// to call concurrently from several threads on different queries.
 class FlowField {
  public:
+  FlowField();
+  FlowField(const FlowField&);
+  FlowField& operator=(const FlowField&) { return *this; }  // keeps this field's id
   virtual ~FlowField() = default;
   /// Fills u, v, w (and rho, flag, cell) for the active lanes of q.
   virtual void sample(const FlowQuery& q) const = 0;
@@ -48,6 +62,15 @@ class FlowField {
   virtual Vec3 uniformVelocity() const { return {0, 0, 0}; }
   /// When true sample() writes a local density; otherwise the case's atmosphere is used.
   virtual bool hasDensity() const { return false; }
+  /// Columns of FlowQuery::cache sample() uses (0: none, the default): the cache of n lanes
+  /// holds ceil(n / kFlowCacheBlock) * kFlowCacheBlock * laneCacheColumns() doubles.
+  virtual std::size_t laneCacheColumns() const { return 0; }
+  /// Unique to this field object for the process' lifetime (a copy gets its own): who may read a
+  /// FlowQuery::cache, which a field at the address of a destroyed one must not.
+  std::uint64_t id() const { return id_; }
+
+ private:
+  std::uint64_t id_;
 };
 
 /// What a flowfield gives at one point.

@@ -19,6 +19,8 @@ namespace {
 // Lanes are stepped in tiles so that a tile's state, workspace and parameters stay in L1/L2
 // whatever the batch size; one flowfield call per tile per stage.
 constexpr std::size_t kTile = 128;
+static_assert(kTile % kFlowCacheBlock == 0 && ParticleBatch::kLanes % kFlowCacheBlock == 0,
+              "a tile's FlowQuery::cache starts at a block");
 // Switches closer together than this many steps are treated as chattering (see stepImpl).
 constexpr std::int64_t kChatterSteps = 4;
 
@@ -550,6 +552,7 @@ struct Integrator::Impl {
     q.cell = b.cell_stage_.data() + i0;
     for (int a = 0; a < 3; ++a) q.xi[a] = b.xi_stage_.data() + std::size_t(a) * np + i0;
     q.flag = b.flow_flag_.data() + i0;
+    if (!b.flow_cache_.empty()) q.cache = b.flow_cache_.data() + i0 * C.flow->laneCacheColumns();  // (i0: whole tiles)
     C.flow->sample(q);
     for (std::size_t i = i0; i < i1; ++i) {
       if (!C.density_field) {
@@ -593,6 +596,11 @@ struct Integrator::Impl {
     }
     for (int c = 0; c < D; ++c) std::memcpy(y0 + std::size_t(c) * np, y + std::size_t(c) * np, sizeof(double) * hi);
     if (!kUniform) {
+      if (b.flow_cache_owner_ != C.flow->id()) {
+        // (allocates once per batch and field, at the first step, not in the steps after it)
+        b.flow_cache_.assign(C.flow->laneCacheColumns() * np, 0.0);  // (np: whole blocks)
+        b.flow_cache_owner_ = C.flow->id();
+      }
       std::copy(b.cell_.begin(), b.cell_.begin() + hi, b.cell_stage_.begin());
       for (int a = 0; a < 3; ++a)
         std::memcpy(b.xi_stage_.data() + std::size_t(a) * np, b.xi_.data() + std::size_t(a) * np, sizeof(double) * hi);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "kernel/error.hpp"
+#include "mesh/detail/lane_cache.hpp"
 #include "mesh/elements.hpp"
 
 namespace icetraj::mesh {
@@ -77,7 +78,15 @@ void MeshFlowField::init() {
   }
 }
 
+std::size_t MeshFlowField::laneCacheColumns() const {
+  return mesh_->dimension() == 3 ? detail::lane_cache::columns(mesh_->hasDensity() ? 4 : 3) : 0;
+}
+
 void MeshFlowField::sample(const FlowQuery& q) const {
+  if (q.cache && q.cell && q.xi[0] && q.xi[1] && q.xi[2] && laneCacheColumns() > 0) {
+    sampleCached(q);
+    return;
+  }
   // Lanes are located kChunk at a time (CellLocator::findBatch tests their hint cells together);
   // each lane's answer is the one it would get on its own, whatever the batch.
   constexpr std::size_t kChunk = 64;
@@ -96,6 +105,174 @@ void MeshFlowField::sample(const FlowQuery& q) const {
     for (std::size_t j = 0; j < nn; ++j)
       if (!act || act[j]) store(q, i0 + j, loc[j], warm);
   }
+}
+
+void MeshFlowField::sampleCached(const FlowQuery& q) const {
+  namespace lc = detail::lane_cache;
+  using detail::B4;
+  using detail::kPack;
+  using detail::loadLanes;
+  using detail::V4;
+  const UnstructuredMesh& m = *mesh_;
+  const int comps = m.hasDensity() ? 4 : 3;
+  const std::size_t block_doubles = kPack * laneCacheColumns();
+  // The lanes the cache does not settle, located together (findBatch packs their cells by type):
+  // the lane, the cell its search starts in, and whether its Newton start is its last xi.
+  constexpr int kMaxPending = 256;
+  std::uint32_t pending[kMaxPending];
+  std::int32_t from[kMaxPending];
+  bool keep_start[kMaxPending];
+  int n_pending = 0;
+  auto flush = [&] {
+    double px[kMaxPending], py[kMaxPending], pz[kMaxPending], sx[3][kMaxPending];
+    for (int k = 0; k < n_pending; ++k) {
+      const std::uint32_t i = pending[k];
+      px[k] = q.x[i], py[k] = q.y[i], pz[k] = q.z[i];
+      for (int a = 0; a < 3; ++a) sx[a][k] = keep_start[k] ? q.xi[a][i] : std::nan("");
+    }
+    const double* starts[3] = {sx[0], sx[1], sx[2]};
+    Location loc[kMaxPending];
+    locator_->findBatch(std::size_t(n_pending), px, py, pz, nullptr, from, starts, loc);
+    for (int k = 0; k < n_pending; ++k) {
+      const std::uint32_t i = pending[k];
+      store(q, i, loc[k], true);
+      double* block = q.cache + (i / kPack) * block_doubles;
+      const int kind = loc[k].status == LocateStatus::Inside ? detail::laneCacheKind(m.cellType(loc[k].cell)) : -1;
+      if (kind >= 0)
+        detail::fillLaneCache(m, loc[k].cell, kind, comps, block, int(i % kPack));
+      else
+        block[kPack * lc::kKey + i % kPack] = 0;
+    }
+    n_pending = 0;
+  };
+  auto defer = [&](std::size_t i, std::int32_t c, bool start) {
+    if (n_pending == kMaxPending) flush();
+    pending[n_pending] = static_cast<std::uint32_t>(i), from[n_pending] = c, keep_start[n_pending++] = start;
+  };
+  for (std::size_t i = 0; i < q.n; i += kPack) {
+    const int lanes = int(std::min<std::size_t>(kPack, q.n - i));
+    double* block = q.cache + (i / kPack) * block_doubles;
+    // The lanes in their cached cell: active, and the key is their cell hint + 1.
+    B4 hit{};
+    if (lanes == kPack) {
+      std::int32_t h4[kPack];
+      std::memcpy(h4, q.cell + i, sizeof h4);
+      const V4 key = detail::load4(block + kPack * lc::kKey);
+      for (int l = 0; l < kPack; ++l) hit[l] = h4[l] >= 0 && key[l] == double(h4[l]) + 1 ? -1 : 0;
+      if (q.active) {
+        std::uint32_t a4;
+        std::memcpy(&a4, q.active + i, sizeof a4);
+        if (a4 != 0x01010101u)
+          for (int l = 0; l < kPack; ++l) hit[l] = q.active[i + std::size_t(l)] ? hit[l] : 0;
+      }
+    } else {
+      for (int l = 0; l < lanes; ++l) {
+        const std::int32_t h = q.cell[i + std::size_t(l)];
+        hit[l] = (!q.active || q.active[i + std::size_t(l)]) && h >= 0 && block[kPack * lc::kKey + l] == double(h) + 1 ? -1 : 0;
+      }
+    }
+    if (!(hit[0] & hit[1] & hit[2] & hit[3]))
+      for (int l = 0; l < lanes; ++l) {
+        const std::size_t il = i + std::size_t(l);
+        if (!hit[l] && (!q.active || q.active[il])) defer(il, q.cell[il], true);
+      }
+    if (!detail::any4(hit)) continue;
+    detail::CachedMap4 M;
+    M.load(block);
+    // Newton from the lane's last xi where it lies in the reference element (newtonStart's rule;
+    // the pyramid's not near its apex), else from the centre.
+    const double* pos[3] = {q.x + i, q.y + i, q.z + i};
+    V4 pl[3], given[3], start[3], X[3];
+    for (int a = 0; a < 3; ++a) {
+      pl[a] = loadLanes(pos[a], lanes) - M.X0[a];
+      given[a] = loadLanes(q.xi[a] + i, lanes);
+    }
+    // The lane's last answer in this cell moved by the inverse Jacobian there (Newton's first step,
+    // without evaluating the map): one iteration fewer for a point a few % of a cell from the last.
+    V4 pred[3], pc[3], Jinv[3][3];
+    for (int a = 0; a < 3; ++a) pc[a] = detail::load4(block + kPack * (lc::kPLast + a)) - M.X0[a];
+    for (int a = 0; a < 3; ++a) {
+      pred[a] = detail::load4(block + kPack * (lc::kXiLast + a));
+      for (int b = 0; b < 3; ++b) pred[a] += detail::load4(block + kPack * (lc::kJinv + 3 * a + b)) * (pl[b] - pc[b]);
+    }
+    const B4 predicted = (pred[0] == pred[0]) & (pred[1] == pred[1]) & (pred[2] == pred[2]) &
+                         ((M.kind != 2) | (pred[2] < 0.9));
+    for (int a = 0; a < 3; ++a) start[a] = pred[a];
+    if (!(predicted[0] & predicted[1] & predicted[2] & predicted[3])) {
+      // No prediction (the cell just entered; a pyramid's near its apex): the lane's last xi where
+      // it lies in the reference element (newtonStart's rule), else the centre.
+      const B4 finite = (given[0] == given[0]) & (given[1] == given[1]) & (given[2] == given[2]);
+      const B4 use = finite & (M.violation(given) <= 1e-6) & ((M.kind != 2) | (given[2] < 0.9));
+      for (int a = 0; a < 3; ++a) start[a] = predicted ? pred[a] : use ? given[a] : detail::centreOf(M.kind, a);
+    }
+    const B4 converged = detail::newtonCached(M, pl, start, X, Jinv);
+    // Inside: converged, within kInsideTol, finite, and (a pyramid) not at the apex, where g is 0/0.
+    const V4 violation = M.violation(X);
+    const B4 ok = (violation <= elements::kInsideTol) & ((M.kind != 2) | (1 - X[2] > 1e-9)) & (X[0] == X[0]) &
+                  (X[1] == X[1]) & (X[2] == X[2]);
+    V4 u[7];
+    M.monomialsAt(X, u);
+    V4 f[4];
+    for (int c = 0; c < comps; ++c) {
+      const double* F = block + kPack * (lc::kField + 8 * c);
+      V4 acc = detail::load4(F);
+      for (int j = 0; j < 7; ++j) acc += detail::load4(F + kPack * (j + 1)) * u[j];
+      f[c] = acc;
+    }
+    const B4 accept = converged & ok & hit;
+    const bool all = accept[0] & accept[1] & accept[2] & accept[3];
+    // The accepted lanes' last answer, for the next query's predictor (the others keep theirs).
+    auto keep = [&](int k, V4 v) {
+      detail::store4(block + kPack * k, all ? v : accept ? v : detail::load4(block + kPack * k));
+    };
+    for (int a = 0; a < 3; ++a) {
+      keep(lc::kXiLast + a, X[a]);
+      keep(lc::kPLast + a, pl[a] + M.X0[a]);
+      for (int b = 0; b < 3; ++b) keep(lc::kJinv + 3 * a + b, Jinv[a][b]);
+    }
+    if (all) {
+      // all four (the usual case): vector stores
+      detail::store4(q.u + i, f[0]);
+      detail::store4(q.v + i, f[1]);
+      detail::store4(q.w + i, f[2]);
+      if (q.rho && comps == 4) detail::store4(q.rho + i, f[3]);
+      if (q.flag) {
+        constexpr std::uint32_t kOk4 = 0x01010101u * kernel::kFlowOk;
+        std::memcpy(q.flag + i, &kOk4, sizeof kOk4);
+      }
+      for (int a = 0; a < 3; ++a) detail::store4(q.xi[a] + i, X[a]);
+      continue;
+    }
+    for (int l = 0; l < lanes; ++l) {
+      if (!hit[l]) continue;
+      const std::size_t il = i + std::size_t(l);
+      if (accept[l]) {
+        q.u[il] = f[0][l];
+        q.v[il] = f[1][l];
+        q.w[il] = f[2][l];
+        if (q.rho && comps == 4) q.rho[il] = f[3][l];
+        if (q.flag) q.flag[il] = kernel::kFlowOk;
+        for (int a = 0; a < 3; ++a) q.xi[a][il] = X[a][l];
+        continue;
+      }
+      const std::int32_t c = q.cell[il];
+      if (converged[l] && violation[l] > elements::kInsideTol) {
+        // Just outside its cell (converged, a small step of a trajectory): the walk goes on from
+        // the neighbour across the violated parametric face, as the walk would for a point next to
+        // its cell, without testing this cell again. A hull face: the locator decides from here.
+        const double x3[3] = {X[0][l], X[1][l], X[2][l]};
+        int face;
+        elements::violation(m.cellType(c), x3, &face);
+        const std::int32_t nb = m.neighbour(c, face);
+        if (!UnstructuredMesh::isBoundary(nb)) {
+          defer(il, nb, false);
+          continue;
+        }
+      }
+      defer(il, c, true);
+    }
+  }
+  if (n_pending > 0) flush();
 }
 
 void MeshFlowField::store(const FlowQuery& q, std::size_t i, const Location& L, bool keep_xi) const {

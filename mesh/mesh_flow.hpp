@@ -38,6 +38,8 @@ struct MeshFlowOptions {
  *  - the inverse map failed in the cell that seems to hold the point: kFlowFailed, velocity zero.
  * For a point outside, q.cell[i] is set to the hull cell the search ended in, so that the next
  * query of a fragment moving nearby walks from there; boundaryAt() names the boundary crossed.
+ * With q.cache (and q.cell, q.xi) a lane found inside its cached cell reads no mesh data; the
+ * answers are those without it to round-off (the same cell, xi and velocity to ~1e-14).
  * Thread-safe: sample() may run concurrently on different queries.
  */
 class MeshFlowField final : public kernel::FlowField {
@@ -48,6 +50,9 @@ class MeshFlowField final : public kernel::FlowField {
 
   void sample(const kernel::FlowQuery& q) const override;
   bool hasDensity() const override { return mesh_->hasDensity(); }
+  /// 3D meshes: the lane's cell (its map and field as polynomials, detail/lane_cache.hpp) for a
+  /// query with FlowQuery::cache, cell and xi; 2D: none.
+  std::size_t laneCacheColumns() const override;
 
   /// The velocity sample() would give at p (flag and cell out when given).
   Vec3 velocityAt(const Vec3& p, std::int32_t hint = -1, std::uint8_t* flag = nullptr,
@@ -75,6 +80,9 @@ class MeshFlowField final : public kernel::FlowField {
 
  private:
   void init();
+  // sample() with q.cache: lanes still in their cached cell are settled from the cache, four at a
+  // time; the others are located as without it, and their new cell cached.
+  void sampleCached(const kernel::FlowQuery& q) const;
   // lane i's answer into q; keep_xi: q carries Newton starts (FlowQuery::xi) to update
   void store(const kernel::FlowQuery& q, std::size_t i, const Location& L, bool keep_xi) const;
   std::shared_ptr<const UnstructuredMesh> mesh_;

@@ -204,12 +204,12 @@ struct PackedElement<CellType::Pyramid> {
   }
 };
 
-/// Newton for kPack lanes at once: the scalar newtonLocal's rules (residual below 1e-14 of the
+/// Newton for kPack lanes at once (Map: a PackedMap, or lane_cache.hpp's CachedMap4): the scalar newtonLocal's rules (residual below 1e-14 of the
 /// cell size, or a step below kNewtonTol; singular Jacobian; divergence) applied per lane. Lanes
 /// keep iterating in lockstep until all have stopped; a stopped lane's xi is no longer updated.
 /// Every step is a vector operation with per-lane selects, no branch on a lane.
-template <CellType T>
-inline void newtonPacked(const PackedMap<T>& M, const double (*pl)[kPack], const double (*start)[kPack],
+template <class Map>
+inline void newtonPacked(const Map& M, const double (*pl)[kPack], const double (*start)[kPack],
                          double (*xi)[kPack], elements::InverseStatus* st) {
   using elements::InverseStatus;
   // Lane state: 0 running, else the InverseStatus it stopped with (as a double: one vector type).
@@ -333,7 +333,7 @@ template <CellType T>
       M.set(l, X);
       for (int a = 0; a < 3; ++a) pl[a][l] = p[src][a] - X[0][a];
     }
-    newtonPacked<T>(M, pl, xi0, xi, st);
+    newtonPacked(M, pl, xi0, xi, st);
     for (int l = 0; l < kPack; ++l) size[l] = M.size[l];
   }
   // The inside test and the weights of every lane at once; the exit face only for a lane outside.

@@ -1,0 +1,243 @@
+#pragma once
+// A lane's cell kept in FlowQuery::cache: the cell's forward map and its velocity (and density)
+// as polynomials in the parametric coordinates, so that the next query of the lane in the same
+// cell reads no mesh data (no node slots, no node records, no gather, no dispatch on type) and
+// four contiguous lanes run Newton's inverse map in one vector register, whatever their types.
+//
+// One form serves the four 3D types. With a = r - c t, b = s - c t, q = 1 - k t (c = 1/2, k = 1
+// for a pyramid; 0 for the others) and g = a b / q, every map of elements.hpp is
+//   x(r, s, t) = X0 + A0 a + A1 b + A2 t + A3 g + A4 a t + A5 b t + A6 a b t,
+// the same monomials for any field interpolated with the cell's shape functions (thesis eqs
+// 3.1-3.28; the hexahedron uses all eight, a wedge drops ab and abt, a tetrahedron keeps the
+// linear ones, a pyramid is linear plus its rational term g). Only a lane that this cached test
+// finds inside (Newton converged by newtonPacked's rules, inside by kInsideTol) takes its answer;
+// every other lane goes to CellLocator::findBatch, which tests the same cell again from scratch.
+// So the cache changes answers only at round-off (xi and the velocity in the last bits), never
+// the cell; cell_locator.hpp's find() stays the reference.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "kernel/flowfield.hpp"
+#include "mesh/detail/packed_test.hpp"
+#include "mesh/elements.hpp"
+#include "mesh/mesh.hpp"
+
+namespace icetraj::mesh::detail {
+
+/// The columns of one lane's entry (FlowQuery::cache: blocks of kPack lanes, column k of lane l of
+/// a block at block[kPack * k + l]).
+namespace lane_cache {
+constexpr int kKey = 0;     // cell + 1 (0: empty; a zero-filled cache holds nothing)
+constexpr int kKind = 1;    // 0 hexahedron, 1 wedge, 2 pyramid, 3 tetrahedron
+constexpr int kSize = 2;    // the map's size (residual tolerance, as PackedMap::size)
+constexpr int kX0 = 3;      // node 0, 3 columns
+constexpr int kMap = 6;     // A[j][i] at kMap + 3 j + i, j = 0..6 (the monomials after the constant)
+// The lane's last answer in the cell, for the next query's Newton start (a predictor step):
+constexpr int kXiLast = 27;  // its xi, 3 columns
+constexpr int kPLast = 30;   // its point, 3 columns
+constexpr int kJinv = 33;    // the inverse Jacobian of Newton's last step there, (J^-1)[a][b] at kJinv + 3 a + b;
+                             // NaN at kJinv: none (the cell was just entered)
+constexpr int kField = 42;   // F[c][j] at kField + 8 c + j, c = u, v, w (, rho), j = 0 constant, 1..7 as A
+/// Columns for a field of 3 (velocity) or 4 (and density) components.
+constexpr std::size_t columns(int components) { return std::size_t(kField + 8 * components); }
+}  // namespace lane_cache
+static_assert(kernel::kFlowCacheBlock == std::size_t(kPack), "a cache block is one vector of lanes");
+
+/// The cache kind of a cell type, or -1 (2D cells, lines: not cached).
+inline int laneCacheKind(CellType t) {
+  switch (t) {
+    case CellType::Hexahedron: return 0;
+    case CellType::Wedge: return 1;
+    case CellType::Pyramid: return 2;
+    case CellType::Tetra: return 3;
+    default: return -1;
+  }
+}
+
+/// The monomial coefficients (constant, then the seven of the form above) of the values f at the
+/// nodes of a cell of the given kind (elements.hpp's node order and shape functions).
+inline void monomials(int kind, const double* f, double* m) {
+  for (int j = 0; j < 8; ++j) m[j] = 0;
+  m[0] = f[0];
+  switch (kind) {
+    case 0:  // hexahedron: N0 = (1-r)(1-s)(1-t), ...
+      m[1] = f[1] - f[0];
+      m[2] = f[3] - f[0];
+      m[3] = f[4] - f[0];
+      m[4] = f[0] - f[1] + f[2] - f[3];
+      m[5] = f[0] - f[1] - f[4] + f[5];
+      m[6] = f[0] - f[3] - f[4] + f[7];
+      m[7] = -f[0] + f[1] - f[2] + f[3] + f[4] - f[5] + f[6] - f[7];
+      break;
+    case 1:  // wedge: N0 = (1-r-s)(1-t), N1 = s(1-t), N2 = r(1-t), N3..5 the same times t
+      m[1] = f[2] - f[0];
+      m[2] = f[1] - f[0];
+      m[3] = f[3] - f[0];
+      m[5] = f[0] - f[2] - f[3] + f[5];
+      m[6] = f[0] - f[1] - f[3] + f[4];
+      break;
+    case 2:  // pyramid: N0 = q - a - b + g, N1 = a - g, N2 = g, N3 = b - g, N4 = t
+      m[1] = f[1] - f[0];
+      m[2] = f[3] - f[0];
+      m[3] = f[4] - f[0];
+      m[4] = f[0] - f[1] + f[2] - f[3];
+      break;
+    default:  // tetrahedron: N0 = 1-r-s-t, N1 = r, N2 = s, N3 = t
+      m[1] = f[1] - f[0];
+      m[2] = f[2] - f[0];
+      m[3] = f[3] - f[0];
+      break;
+  }
+}
+
+/// Fills lane l (0..kPack) of a cache block with cell c (kind = laneCacheKind of its type, >= 0);
+/// components 3 or 4 (u, v, w and rho, from the node records).
+inline void fillLaneCache(const UnstructuredMesh& m, std::int32_t c, int kind, int components, double* block, int l) {
+  using namespace lane_cache;
+  static constexpr int kNodesOf[4] = {8, 6, 5, 4};
+  const int n = kNodesOf[kind];
+  const std::int32_t* nd = m.cellNodeSlots(c);
+  double v[7][8];  // x, y, z, u, v, w, rho at the nodes
+  for (int k = 0; k < n; ++k) {
+    const double* r = m.nodeRecords() + UnstructuredMesh::kRecord * std::ptrdiff_t(nd[k]);
+    for (int a = 0; a < 7; ++a) v[a][k] = r[a];
+  }
+  auto col = [&](int k) -> double& { return block[kPack * k + l]; };
+  col(kKey) = double(c) + 1;
+  col(kKind) = kind;
+  double size = 0;
+  for (int i = 0; i < 3; ++i) {
+    double mono[8];
+    monomials(kind, v[i], mono);
+    col(kX0 + i) = mono[0];
+    for (int j = 0; j < 7; ++j) col(kMap + 3 * j + i) = mono[j + 1];
+    for (int j = 0; j < 3; ++j) size = std::max(size, std::fabs(mono[j + 1]));  // the edges from node 0
+  }
+  col(kSize) = size;
+  col(kJinv) = std::nan("");
+  for (int ci = 0; ci < components; ++ci) {
+    double mono[8];
+    monomials(kind, v[3 + ci], mono);
+    for (int j = 0; j < 8; ++j) col(kField + 8 * ci + j) = mono[j];
+  }
+}
+
+/// p[0..lanes) as a vector (lanes <= kPack), the missing elements copies of p[0].
+inline V4 loadLanes(const double* p, int lanes) {
+  if (lanes == kPack) return load4(p);
+  V4 v = splat4(p[0]);
+  for (int l = 1; l < lanes; ++l) v[l] = p[l];
+  return v;
+}
+
+/// Four contiguous lanes' cached cells: the form above with per-lane coefficients.
+struct CachedMap4 {
+  V4 X0[3], A[7][3], c, k, kind, size;
+
+  /// The maps of a cache block's lanes.
+  void load(const double* block) {
+    using namespace lane_cache;
+    auto col = [&](int j) { return load4(block + kPack * j); };
+    for (int a = 0; a < 3; ++a) X0[a] = col(kX0 + a);
+    for (int j = 0; j < 7; ++j)
+      for (int a = 0; a < 3; ++a) A[j][a] = col(kMap + 3 * j + a);
+    kind = col(kKind);
+    size = col(kSize);
+    const B4 pyr = kind == 2;
+    c = pyr ? splat4(0.5) : V4{};
+    k = pyr ? splat4(1) : V4{};
+  }
+  /// x(xi) - X0 and the Jacobian J[i][j] = dx_i / dxi_j.
+  void eval(const V4* xi, V4* x, V4 (*J)[3]) const {
+    const V4 t = xi[2], a = xi[0] - c * t, b = xi[1] - c * t;
+    const V4 iq = 1.0 / (1 - k * t);
+    const V4 aq = a * iq, bq = b * iq, g = a * bq, ab = a * b, at = a * t, bt = b * t;
+    const V4 gt = g * iq * k;  // dg/dt at fixed a, b
+    for (int i = 0; i < 3; ++i) {
+      x[i] = ((A[0][i] * a + A[1][i] * b) + (A[2][i] * t + A[3][i] * g)) + ((A[4][i] * at + A[5][i] * bt) + A[6][i] * (ab * t));
+      const V4 da = (A[0][i] + A[3][i] * bq) + (A[4][i] * t + A[6][i] * bt);
+      const V4 db = (A[1][i] + A[3][i] * aq) + (A[5][i] * t + A[6][i] * at);
+      const V4 dt = (A[2][i] + A[3][i] * gt) + ((A[4][i] * a + A[5][i] * b) + A[6][i] * ab);
+      J[i][0] = da;
+      J[i][1] = db;
+      J[i][2] = dt - c * (da + db);
+    }
+  }
+  /// The largest violated constraint of each lane's reference element (elements.hpp's
+  /// violation(), per kind): <= kInsideTol is inside.
+  V4 violation(const V4* xi) const {
+    const V4 r = xi[0], s = xi[1], t = xi[2];
+    const V4 low = max4(-t, max4(-(r - c * t), -(s - c * t)));  // r, s for all but the pyramid
+    const V4 hex = max4(max4(r - 1, s - 1), t - 1);
+    const V4 wedge = max4(r + s - 1, t - 1);
+    const V4 tet = r + s + t - 1;
+    const V4 q = 1 - t;
+    const V4 pyr = max4(r - 0.5 * t - q, s - 0.5 * t - q);
+    const V4 high = kind == 0 ? hex : kind == 1 ? wedge : kind == 2 ? pyr : tet;
+    return max4(low, high);
+  }
+  /// The monomials at xi (after the constant): what the field coefficients multiply.
+  void monomialsAt(const V4* xi, V4* u) const {
+    const V4 t = xi[2], a = xi[0] - c * t, b = xi[1] - c * t;
+    const V4 ab = a * b;
+    u[0] = a, u[1] = b, u[2] = t, u[3] = ab / (1 - k * t), u[4] = a * t, u[5] = b * t, u[6] = ab * t;
+  }
+};
+
+/**
+ * newtonPacked's iteration (the same stopping rules) for the cached maps of four lanes, from
+ * per-lane starts. Returns the lanes that converged (a lane mask); X is the last iterate, Jinv the
+ * inverse of the Jacobian of the last iteration (at the last iterate of a lane that stopped
+ * before it, 1e-7 from it for one that stopped in it): for the next query's predictor.
+ */
+inline B4 newtonCached(const CachedMap4& M, const V4* P, const V4* start, V4* X, V4 (*Jinv)[3]) {
+  constexpr double kRunning = 0, kConverged = 1, kFailed = 2;
+  for (int a = 0; a < 3; ++a) X[a] = start[a];
+  V4 state = splat4(kRunning);
+  V4 Jl[3][3];  // the last iteration's
+  const V4 res_tol = 1e-14 * M.size;
+  for (int it = 1; it <= elements::kNewtonMaxIter; ++it) {
+    V4 x[3];
+    M.eval(X, x, Jl);
+    const V4 r[3] = {P[0] - x[0], P[1] - x[1], P[2] - x[2]};
+    V4 dxi[3];
+    const B4 ok = elements::detail::solve3Cofactors(Jl, r, dxi);
+    const V4 res = max4(abs4(r[0]), max4(abs4(r[1]), abs4(r[2])));
+    const V4 step = max4(abs4(dxi[0]), max4(abs4(dxi[1]), abs4(dxi[2])));
+    const B4 run = state == kRunning;
+    const B4 small_res = res <= res_tol;
+    const B4 update = run & ~small_res & ok;
+    for (int a = 0; a < 3; ++a) X[a] = update ? X[a] + dxi[a] : X[a];
+    const V4 sum = abs4(X[0]) + abs4(X[1]) + abs4(X[2]);
+    const V4 after_step = step < elements::kNewtonTol ? splat4(kConverged)
+                          : it == 1                   ? (step > kFarStep ? splat4(kFailed) : splat4(kRunning))
+                          : sum < 1e3                 ? splat4(kRunning)
+                                                      : splat4(kFailed);
+    const V4 next = small_res ? splat4(kConverged) : ok ? after_step : splat4(kFailed);
+    state = run ? next : state;
+    if (!any4(state == kRunning)) break;
+  }
+  // J^-1 = cofactor^T / det
+  const V4 c00 = Jl[1][1] * Jl[2][2] - Jl[1][2] * Jl[2][1], c01 = Jl[1][2] * Jl[2][0] - Jl[1][0] * Jl[2][2],
+           c02 = Jl[1][0] * Jl[2][1] - Jl[1][1] * Jl[2][0];
+  const V4 inv = 1.0 / (Jl[0][0] * c00 + Jl[0][1] * c01 + Jl[0][2] * c02);
+  Jinv[0][0] = c00 * inv;
+  Jinv[1][0] = c01 * inv;
+  Jinv[2][0] = c02 * inv;
+  Jinv[0][1] = (Jl[0][2] * Jl[2][1] - Jl[0][1] * Jl[2][2]) * inv;
+  Jinv[1][1] = (Jl[0][0] * Jl[2][2] - Jl[0][2] * Jl[2][0]) * inv;
+  Jinv[2][1] = (Jl[0][1] * Jl[2][0] - Jl[0][0] * Jl[2][1]) * inv;
+  Jinv[0][2] = (Jl[0][1] * Jl[1][2] - Jl[0][2] * Jl[1][1]) * inv;
+  Jinv[1][2] = (Jl[0][2] * Jl[1][0] - Jl[0][0] * Jl[1][2]) * inv;
+  Jinv[2][2] = (Jl[0][0] * Jl[1][1] - Jl[0][1] * Jl[1][0]) * inv;
+  return state == kConverged;
+}
+
+/// The centre where Newton starts in a lane's cell when its last xi is unusable (kCentreOf).
+inline V4 centreOf(const V4& kind, int a) {
+  if (a == 2) return kind == 2 ? splat4(0.25) : kind == 3 ? splat4(0.25) : splat4(0.5);
+  return kind == 1 ? splat4(1.0 / 3) : kind == 3 ? splat4(0.25) : splat4(0.5);
+}
+
+}  // namespace icetraj::mesh::detail

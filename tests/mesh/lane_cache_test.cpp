@@ -1,0 +1,288 @@
+// The per-lane cell cache of MeshFlowField (mesh/detail/lane_cache.hpp, FlowQuery::cache): its
+// polynomial form of each type's map and shape functions, and that sampling with it gives what
+// sampling without it gives, lane by lane, to round-off.
+#include "mesh/detail/lane_cache.hpp"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "kernel/integrator.hpp"
+#include "mesh/block_mesh.hpp"
+#include "mesh/mesh_flow.hpp"
+
+namespace icetraj::mesh {
+namespace {
+
+namespace ik = icetraj::kernel;
+namespace lc = icetraj::mesh::detail::lane_cache;
+using icetraj::mesh::detail::V4;
+namespace md = icetraj::mesh::detail;
+using namespace elements;
+
+constexpr CellType kKinds[4] = {CellType::Hexahedron, CellType::Wedge, CellType::Pyramid, CellType::Tetra};
+
+/// A random parametric point inside the reference element of t.
+void randomInside(CellType t, std::mt19937_64& rng, double* xi) {
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (;;) {
+    for (int a = 0; a < 3; ++a) xi[a] = U(rng);
+    if (insideParametric(t, xi, -1e-3)) return;
+  }
+}
+
+// The monomial coefficients reproduce every shape-function interpolation, and CachedMap4 the
+// forward map and Jacobian of elements.hpp, for each 3D type in randomly distorted cells.
+TEST(LaneCache, TheMonomialFormIsEachTypesMapAndShapeFunctions) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(-0.2, 0.2);
+  for (int kind = 0; kind < 4; ++kind) {
+    const CellType t = kKinds[kind];
+    const int n = nodeCount(t);
+    for (int trial = 0; trial < 50; ++trial) {
+      double X[8][3], f[8];
+      const double(*ref)[3] = referenceNodes(t);
+      for (int k = 0; k < n; ++k) {
+        for (int a = 0; a < 3; ++a) X[k][a] = 2 * ref[k][a] + U(rng);
+        f[k] = 10 * U(rng);
+      }
+      double xc[3][8], mono_f[8];
+      for (int a = 0; a < 3; ++a)
+        for (int k = 0; k < n; ++k) xc[a][k] = X[k][a];
+      md::monomials(kind, f, mono_f);
+      md::CachedMap4 M;
+      for (int a = 0; a < 3; ++a) {
+        double mono[8];
+        md::monomials(kind, xc[a], mono);
+        M.X0[a] = md::splat4(mono[0]);
+        for (int j = 0; j < 7; ++j) M.A[j][a] = md::splat4(mono[j + 1]);
+      }
+      M.kind = md::splat4(kind);
+      M.c = md::splat4(kind == 2 ? 0.5 : 0.0);
+      M.k = md::splat4(kind == 2 ? 1.0 : 0.0);
+      double xi[3];
+      randomInside(t, rng, xi);
+      // interpolation: sum N_k f_k against F0 + sum F_j u_j
+      double N[8];
+      shape(t, xi, N);
+      double want = 0;
+      for (int k = 0; k < n; ++k) want += N[k] * f[k];
+      const V4 X4[3] = {md::splat4(xi[0]), md::splat4(xi[1]), md::splat4(xi[2])};
+      V4 u[7];
+      M.monomialsAt(X4, u);
+      double got = mono_f[0];
+      for (int j = 0; j < 7; ++j) got += mono_f[j + 1] * u[j][0];
+      EXPECT_NEAR(got, want, 1e-12) << "kind " << kind;
+      // forward map and Jacobian
+      double x[3], J[3][3];
+      forwardMap(t, X, xi, x);
+      jacobian(t, X, xi, J);
+      V4 x4[3], J4[3][3];
+      M.eval(X4, x4, J4);
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_NEAR(x4[a][0] + M.X0[a][0], x[a], 1e-12) << "kind " << kind;
+        for (int b = 0; b < 3; ++b) EXPECT_NEAR(J4[a][b][0], J[a][b], 1e-12) << "kind " << kind << " J" << a << b;
+      }
+      // the inside test
+      int face;
+      const double v = violation(t, xi, &face);
+      EXPECT_NEAR(M.violation(X4)[0], v, 1e-15) << "kind " << kind;
+      const double out[3] = {xi[0] + 0.7, xi[1] - 0.9, xi[2] + 0.4};
+      EXPECT_NEAR(M.violation(std::array<V4, 3>{md::splat4(out[0]), md::splat4(out[1]), md::splat4(out[2])}.data())[0],
+                  violation(t, out, &face), 1e-15)
+          << "kind " << kind;
+    }
+  }
+}
+
+const double kA[3] = {30.0, -2.0, 0.5};
+const double kG[3][3] = {{3, -7, 1}, {2, 1, -4}, {-5, 9, 2}};
+
+std::shared_ptr<const UnstructuredMesh> mixedMesh(BlockMix mix, double jitter, bool density) {
+  BlockSpec s;
+  s.nx = s.ny = s.nz = 6;
+  s.jitter = jitter;
+  s.mix = mix;
+  RawMesh raw = blockMesh(s);
+  addLinearField(raw, "U", 3, kA, kG, false);
+  MeshOptions o;
+  if (density) {
+    const double r0[1] = {1.1};
+    const double rg[1][3] = {{0.1, -0.05, 0.02}};
+    addLinearField(raw, "rho", 1, r0, rg, false);
+    o.density = "rho";
+  }
+  return std::make_shared<const UnstructuredMesh>(buildMesh(raw, o));
+}
+
+/// Lanes moving along straight lines, sampled with or without a lane cache.
+struct Lanes {
+  std::size_t n, columns;
+  std::vector<double> x, y, z, u, v, w, rho, cache, xi;
+  std::vector<std::uint8_t> active, flag;
+  std::vector<std::int32_t> cell;
+  Lanes(std::size_t n_, std::size_t columns_)
+      : n(n_), columns(columns_), x(n), y(n), z(n), u(n), v(n), w(n), rho(n), cache(columns * (n + 3) / 4 * 4, 0.0),
+        xi(3 * n, std::nan("")),
+        active(n, 1), flag(n), cell(n, -1) {}
+  void sample(const MeshFlowField& f, bool cached) {
+    ik::FlowQuery q;
+    q.n = n;
+    q.x = x.data(), q.y = y.data(), q.z = z.data();
+    q.active = active.data();
+    q.u = u.data(), q.v = v.data(), q.w = w.data(), q.rho = rho.data();
+    q.cell = cell.data();
+    for (int a = 0; a < 3; ++a) q.xi[a] = xi.data() + a * n;
+    q.flag = flag.data();
+    if (cached) q.cache = cache.data();
+    f.sample(q);
+  }
+  /// Column k of lane i of the cache (FlowQuery::cache's blocks of four lanes).
+  double& entry(int k, std::size_t i) { return cache[(i / 4) * 4 * columns + 4 * std::size_t(k) + i % 4]; }
+};
+
+// Along random paths through meshes of each type (and the mixed one), leaving through walls and
+// the far field, with inactive lanes and a lane count that is not a multiple of four: the
+// cached sample gives each lane the flag of the uncached one, inside the same cell, and its velocity, density
+// and xi to round-off.
+TEST(LaneCache, SamplingWithTheCacheGivesWhatSamplingWithoutItGives) {
+  const BlockMix mixes[5] = {BlockMix::Mixed, BlockMix::Hexahedra, BlockMix::Wedges, BlockMix::Pyramids,
+                             BlockMix::Tetrahedra};
+  for (const BlockMix mix : mixes)
+    for (const bool density : {true, false}) {
+      const auto mesh = mixedMesh(mix, 0.15, density);
+      const MeshFlowField field(mesh);
+      constexpr std::size_t kN = 203;
+      Lanes with(kN, field.laneCacheColumns()), without(kN, 0);
+      ASSERT_EQ(field.laneCacheColumns(), lc::columns(density ? 4 : 3));
+      std::mt19937_64 rng(5);
+      std::uniform_real_distribution<double> U(0.02, 0.98), D(-1, 1);
+      std::vector<double> dx(kN), dy(kN), dz(kN);
+      for (std::size_t i = 0; i < kN; ++i) {
+        with.x[i] = without.x[i] = U(rng), with.y[i] = without.y[i] = U(rng), with.z[i] = without.z[i] = U(rng);
+        const double step = (i % 3 == 0 ? 0.3 : 0.04) / 6;  // of a cell: 30% or 4%
+        dx[i] = step * D(rng), dy[i] = step * D(rng), dz[i] = step * D(rng);
+        with.active[i] = without.active[i] = i % 17 != 5;
+      }
+      long cached_lanes = 0, compared = 0;
+      for (int step = 0; step < 120; ++step) {
+        with.sample(field, true);
+        without.sample(field, false);
+        for (std::size_t i = 0; i < kN; ++i) {
+          if (!with.active[i]) continue;
+          SCOPED_TRACE(testing::Message() << "mix " << int(mix) << " step " << step << " lane " << i);
+          ASSERT_EQ(with.flag[i], without.flag[i]);
+          // (outside, the cell is the hull cell the search ended in, which depends on the path)
+          if (with.flag[i] != ik::kFlowOk) continue;
+          ASSERT_EQ(with.cell[i], without.cell[i]);
+          ++compared;
+          EXPECT_NEAR(with.u[i], without.u[i], 1e-11);
+          EXPECT_NEAR(with.v[i], without.v[i], 1e-11);
+          EXPECT_NEAR(with.w[i], without.w[i], 1e-11);
+          if (density) {
+            EXPECT_NEAR(with.rho[i], without.rho[i], 1e-13);
+          }
+          for (int a = 0; a < 3; ++a) EXPECT_NEAR(with.xi[a * kN + i], without.xi[a * kN + i], 1e-12);
+          cached_lanes += with.entry(lc::kKey, i) == double(with.cell[i]) + 1;
+        }
+        for (std::size_t i = 0; i < kN; ++i) {
+          with.x[i] = without.x[i] = with.x[i] + dx[i];
+          with.y[i] = without.y[i] = with.y[i] + dy[i];
+          with.z[i] = without.z[i] = with.z[i] + dz[i];
+        }
+      }
+      EXPECT_GT(compared, 5000);
+      EXPECT_GT(cached_lanes, compared * 9 / 10);  // the cache holds the lane's cell nearly always
+      // and inactive lanes were not touched
+      for (std::size_t i = 5; i < kN; i += 17) EXPECT_EQ(with.entry(lc::kKey, i), 0.0);
+    }
+}
+
+// A lane inside its cached cell is answered from the cache alone: a changed cached coefficient
+// changes the answer (so the test above compared the cached path, not the mesh's), and a cache
+// whose key is another cell is not read.
+TEST(LaneCache, ALaneInItsCachedCellIsAnsweredFromTheCache) {
+  const auto mesh = mixedMesh(BlockMix::Mixed, 0.1, false);
+  const MeshFlowField field(mesh);
+  Lanes L(8, field.laneCacheColumns());
+  for (std::size_t i = 0; i < 8; ++i) L.x[i] = 0.1 + 0.1 * double(i), L.y[i] = 0.4, L.z[i] = 0.6;
+  L.sample(field, true);
+  const std::vector<double> u0 = L.u;
+  for (std::size_t i = 0; i < 8; ++i) L.entry(lc::kField, i) += 1000;  // F[u][0], the constant term of u
+  L.sample(field, true);
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_NEAR(L.u[i], u0[i] + 1000, 1e-9) << i;
+  for (std::size_t i = 0; i < 8; ++i) L.entry(lc::kKey, i) = double(L.cell[i]) + 2;  // another cell
+  L.sample(field, true);
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_NEAR(L.u[i], u0[i], 1e-11) << i;  // read from the mesh, refilled
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(L.entry(lc::kKey, i), double(L.cell[i]) + 1);
+}
+
+// Every type reproduces a linear field exactly through the cached path too (the thesis' check of
+// an interpolation, section 3.1.4), at points moving a little inside their cells.
+TEST(LaneCache, ALinearFieldIsReproducedExactlyFromTheCache) {
+  for (const BlockMix mix : {BlockMix::Hexahedra, BlockMix::Wedges, BlockMix::Pyramids, BlockMix::Tetrahedra}) {
+    const auto mesh = mixedMesh(mix, 0.18, false);
+    const MeshFlowField field(mesh);
+    constexpr std::size_t kN = 64;
+    Lanes L(kN, field.laneCacheColumns());
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<double> U(0.05, 0.95), D(-1e-3, 1e-3);
+    for (std::size_t i = 0; i < kN; ++i) L.x[i] = U(rng), L.y[i] = U(rng), L.z[i] = U(rng);
+    for (int step = 0; step < 5; ++step) {
+      L.sample(field, true);
+      for (std::size_t i = 0; i < kN; ++i) {
+        ASSERT_EQ(L.flag[i], ik::kFlowOk);
+        const double p[3] = {L.x[i], L.y[i], L.z[i]};
+        const double got[3] = {L.u[i], L.v[i], L.w[i]};
+        for (int a = 0; a < 3; ++a)
+          EXPECT_NEAR(got[a], kA[a] + kG[a][0] * p[0] + kG[a][1] * p[1] + kG[a][2] * p[2], 1e-12)
+              << "mix " << int(mix) << " lane " << i;
+        L.x[i] += D(rng), L.y[i] += D(rng), L.z[i] += D(rng);
+      }
+    }
+  }
+}
+
+// The integrator keeps a batch's cache per field: a batch stepped in one mesh field and then in
+// another on the same mesh with a different velocity gets the second field's velocity, not the
+// cached first one's.
+TEST(LaneCache, ABatchSteppedInAnotherFieldDoesNotReadTheFirstOnesCache) {
+  BlockSpec s;
+  s.nx = s.ny = s.nz = 4;
+  RawMesh raw = blockMesh(s);
+  RawMesh raw2 = raw;
+  addLinearField(raw, "U", 3, kA, kG, false);
+  const double a2[3] = {-5, 1, 2};
+  addLinearField(raw2, "U", 3, a2, kG, false);
+  const MeshFlowField f1(buildMesh(raw)), f2(buildMesh(raw2));
+  ik::IntegratorConfig cfg;
+  cfg.model = ik::Model::Dof3;
+  cfg.dt = 1e-4;
+  cfg.t_max = 1;
+  ik::FragmentParams p;
+  p.mass = 0.01;
+  p.area = 0.01;
+  p.chord = 0.1;
+  ik::FragmentState st;
+  st.position = {0.5, 0.5, 0.5};
+  const ik::Integrator i1(cfg, f1), i2(cfg, f2);
+  ik::ParticleBatch b(ik::Model::Dof3, 1);
+  b.set(0, st, p);
+  i1.step(b);  // the lane's cell is now cached, with f1's velocity
+  ASSERT_GE(b.cell()[0], 0);
+  // the reference: the same state in a fresh lane (no cell hint, no cache), stepped in f2
+  ik::ParticleBatch fresh(ik::Model::Dof3, 1);
+  fresh.set(0, b.get(0), p, b.time()[0]);
+  i2.step(b);
+  i2.step(fresh);
+  const ik::FragmentState got = b.get(0), want = fresh.get(0);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(got.velocity[a], want.velocity[a], 1e-12) << a;
+  // and the two fields differ enough for the check to tell them apart
+  EXPECT_GT(std::fabs(f1.velocityAt({0.5, 0.5, 0.5})[0] - f2.velocityAt({0.5, 0.5, 0.5})[0]), 10);
+}
+
+}  // namespace
+}  // namespace icetraj::mesh
