@@ -554,13 +554,17 @@ struct Integrator::Impl {
     q.flag = b.flow_flag_.data() + i0;
     if (!b.flow_cache_.empty()) q.cache = b.flow_cache_.data() + i0 * C.flow->laneCacheColumns();  // (i0: whole tiles)
     C.flow->sample(q);
-    for (std::size_t i = i0; i < i1; ++i) {
-      if (!C.density_field) {
-        const double lane_rho = b.params_[std::size_t(par::kAirDensity) * np + i];
-        b.rho_[i] = lane_rho > 0.0 ? lane_rho : C.rho;
-      }
-      b.stage_flag_[i] = std::max(b.stage_flag_[i], b.flow_flag_[i]);
+    // (restrict pointers and no branch inside: both loops vectorise; through the vectors' operator[]
+    // they stayed scalar, 18 instructions per lane and stage)
+    if (!C.density_field) {
+      const double* __restrict lane_rho = b.params_.data() + std::size_t(par::kAirDensity) * np;
+      double* __restrict rho = b.rho_.data();
+      const double case_rho = C.rho;
+      for (std::size_t i = i0; i < i1; ++i) rho[i] = lane_rho[i] > 0.0 ? lane_rho[i] : case_rho;
     }
+    std::uint8_t* __restrict stage_flag = b.stage_flag_.data();
+    const std::uint8_t* __restrict flow_flag = b.flow_flag_.data();
+    for (std::size_t i = i0; i < i1; ++i) stage_flag[i] = std::max(stage_flag[i], flow_flag[i]);
   }
 
   template <class Rhs, bool kUniform>

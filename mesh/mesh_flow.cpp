@@ -155,10 +155,9 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
     // The lanes in their cached cell: active, and the key is their cell hint + 1.
     B4 hit{};
     if (lanes == kPack) {
-      std::int32_t h4[kPack];
-      std::memcpy(h4, q.cell + i, sizeof h4);
-      const V4 key = detail::load4(block + kPack * lc::kKey);
-      for (int l = 0; l < kPack; ++l) hit[l] = h4[l] >= 0 && key[l] == double(h4[l]) + 1 ? -1 : 0;
+      const std::int32_t* h = q.cell + i;
+      const V4 hv = {double(h[0]), double(h[1]), double(h[2]), double(h[3])};
+      hit = (hv >= 0) & (detail::load4(block + kPack * lc::kKey) == hv + 1);
       if (q.active) {
         std::uint32_t a4;
         std::memcpy(&a4, q.active + i, sizeof a4);
@@ -177,16 +176,12 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
         if (!hit[l] && (!q.active || q.active[il])) defer(il, q.cell[il], true);
       }
     if (!detail::any4(hit)) continue;
-    detail::CachedMap4 M;
-    M.load(block);
+    const detail::CachedMap4 M(block);
     // Newton from the lane's last xi where it lies in the reference element (newtonStart's rule;
     // the pyramid's not near its apex), else from the centre.
     const double* pos[3] = {q.x + i, q.y + i, q.z + i};
-    V4 pl[3], given[3], start[3], X[3];
-    for (int a = 0; a < 3; ++a) {
-      pl[a] = loadLanes(pos[a], lanes) - M.X0[a];
-      given[a] = loadLanes(q.xi[a] + i, lanes);
-    }
+    V4 pl[3], start[3], X[3];
+    for (int a = 0; a < 3; ++a) pl[a] = loadLanes(pos[a], lanes) - M.X0[a];
     // The lane's last answer in this cell moved by the inverse Jacobian there (Newton's first step,
     // without evaluating the map): one iteration fewer for a point a few % of a cell from the last.
     V4 pred[3], pc[3], Jinv[3][3];
@@ -196,29 +191,21 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
       for (int b = 0; b < 3; ++b) pred[a] += detail::load4(block + kPack * (lc::kJinv + 3 * a + b)) * (pl[b] - pc[b]);
     }
     const B4 predicted = (pred[0] == pred[0]) & (pred[1] == pred[1]) & (pred[2] == pred[2]) &
-                         ((M.kind != 2) | (pred[2] < 0.9));
+                         (~M.is_pyramid | (pred[2] < 0.9));
     for (int a = 0; a < 3; ++a) start[a] = pred[a];
     if (!(predicted[0] & predicted[1] & predicted[2] & predicted[3])) {
       // No prediction (the cell just entered; a pyramid's near its apex): the lane's last xi where
       // it lies in the reference element (newtonStart's rule), else the centre.
+      V4 given[3];
+      for (int a = 0; a < 3; ++a) given[a] = loadLanes(q.xi[a] + i, lanes);
       const B4 finite = (given[0] == given[0]) & (given[1] == given[1]) & (given[2] == given[2]);
-      const B4 use = finite & (M.violation(given) <= 1e-6) & ((M.kind != 2) | (given[2] < 0.9));
+      const B4 use = finite & (M.violation(given) <= 1e-6) & (~M.is_pyramid | (given[2] < 0.9));
       for (int a = 0; a < 3; ++a) start[a] = predicted ? pred[a] : use ? given[a] : detail::centreOf(M.kind, a);
     }
     const B4 converged = detail::newtonCached(M, pl, start, X, Jinv);
-    // Inside: converged, within kInsideTol, finite, and (a pyramid) not at the apex, where g is 0/0.
-    const V4 violation = M.violation(X);
-    const B4 ok = (violation <= elements::kInsideTol) & ((M.kind != 2) | (1 - X[2] > 1e-9)) & (X[0] == X[0]) &
-                  (X[1] == X[1]) & (X[2] == X[2]);
-    V4 u[7];
-    M.monomialsAt(X, u);
-    V4 f[4];
-    for (int c = 0; c < comps; ++c) {
-      const double* F = block + kPack * (lc::kField + 8 * c);
-      V4 acc = detail::load4(F);
-      for (int j = 0; j < 7; ++j) acc += detail::load4(F + kPack * (j + 1)) * u[j];
-      f[c] = acc;
-    }
+    V4 violation, f[4];
+    const B4 ok = detail::insideCached(M, X, &violation);
+    detail::fieldCached(M, X, comps, f);
     const B4 accept = converged & ok & hit;
     const bool all = accept[0] & accept[1] & accept[2] & accept[3];
     // The accepted lanes' last answer, for the next query's predictor (the others keep theirs).

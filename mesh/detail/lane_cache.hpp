@@ -133,20 +133,27 @@ inline V4 loadLanes(const double* p, int lanes) {
 
 /// Four contiguous lanes' cached cells: the form above with per-lane coefficients.
 struct CachedMap4 {
-  V4 X0[3], A[7][3], c, k, kind, size;
+  const double* block;  // the cache block: the map coefficients are read from it where used
+  V4 X0[3], kind, size, c, k;
+  B4 is_hex, is_wedge, is_pyramid;
 
-  /// The maps of a cache block's lanes.
-  void load(const double* block) {
+  explicit CachedMap4(const double* cache_block) : block(cache_block) {
     using namespace lane_cache;
-    auto col = [&](int j) { return load4(block + kPack * j); };
-    for (int a = 0; a < 3; ++a) X0[a] = col(kX0 + a);
-    for (int j = 0; j < 7; ++j)
-      for (int a = 0; a < 3; ++a) A[j][a] = col(kMap + 3 * j + a);
-    kind = col(kKind);
-    size = col(kSize);
-    const B4 pyr = kind == 2;
-    c = pyr ? splat4(0.5) : V4{};
-    k = pyr ? splat4(1) : V4{};
+    for (int a = 0; a < 3; ++a) X0[a] = load4(block + kPack * (kX0 + a));
+    kind = load4(block + kPack * kKind);
+    size = load4(block + kPack * kSize);
+    is_hex = kind == 0, is_wedge = kind == 1, is_pyramid = kind == 2;
+    c = is_pyramid ? splat4(0.5) : V4{};
+    k = is_pyramid ? splat4(1) : V4{};
+  }
+  /// The coefficient of monomial j (0..6 after the constant) in coordinate i.
+  V4 A(int j, int i) const { return load4(block + kPack * (lane_cache::kMap + 3 * j + i)); }
+  /// x(xi) - X0 alone (a chord step's residual).
+  void evalX(const V4* xi, V4* x) const {
+    const V4 t = xi[2], a = xi[0] - c * t, b = xi[1] - c * t;
+    const V4 ab = a * b, g = ab / (1 - k * t), at = a * t, bt = b * t;
+    for (int i = 0; i < 3; ++i)
+      x[i] = ((A(0, i) * a + A(1, i) * b) + (A(2, i) * t + A(3, i) * g)) + ((A(4, i) * at + A(5, i) * bt) + A(6, i) * (ab * t));
   }
   /// x(xi) - X0 and the Jacobian J[i][j] = dx_i / dxi_j.
   void eval(const V4* xi, V4* x, V4 (*J)[3]) const {
@@ -155,10 +162,10 @@ struct CachedMap4 {
     const V4 aq = a * iq, bq = b * iq, g = a * bq, ab = a * b, at = a * t, bt = b * t;
     const V4 gt = g * iq * k;  // dg/dt at fixed a, b
     for (int i = 0; i < 3; ++i) {
-      x[i] = ((A[0][i] * a + A[1][i] * b) + (A[2][i] * t + A[3][i] * g)) + ((A[4][i] * at + A[5][i] * bt) + A[6][i] * (ab * t));
-      const V4 da = (A[0][i] + A[3][i] * bq) + (A[4][i] * t + A[6][i] * bt);
-      const V4 db = (A[1][i] + A[3][i] * aq) + (A[5][i] * t + A[6][i] * at);
-      const V4 dt = (A[2][i] + A[3][i] * gt) + ((A[4][i] * a + A[5][i] * b) + A[6][i] * ab);
+      x[i] = ((A(0, i) * a + A(1, i) * b) + (A(2, i) * t + A(3, i) * g)) + ((A(4, i) * at + A(5, i) * bt) + A(6, i) * (ab * t));
+      const V4 da = (A(0, i) + A(3, i) * bq) + (A(4, i) * t + A(6, i) * bt);
+      const V4 db = (A(1, i) + A(3, i) * aq) + (A(5, i) * t + A(6, i) * at);
+      const V4 dt = (A(2, i) + A(3, i) * gt) + ((A(4, i) * a + A(5, i) * b) + A(6, i) * ab);
       J[i][0] = da;
       J[i][1] = db;
       J[i][2] = dt - c * (da + db);
@@ -174,7 +181,7 @@ struct CachedMap4 {
     const V4 tet = r + s + t - 1;
     const V4 q = 1 - t;
     const V4 pyr = max4(r - 0.5 * t - q, s - 0.5 * t - q);
-    const V4 high = kind == 0 ? hex : kind == 1 ? wedge : kind == 2 ? pyr : tet;
+    const V4 high = is_hex ? hex : is_wedge ? wedge : is_pyramid ? pyr : tet;
     return max4(low, high);
   }
   /// The monomials at xi (after the constant): what the field coefficients multiply.
@@ -185,53 +192,111 @@ struct CachedMap4 {
   }
 };
 
+/// The inverse of J (cofactors over the determinant), and whether J is regular relative to the
+/// lengths of its columns (solve3Cofactors' test), lane by lane.
+inline B4 invert3(const V4 (*J)[3], V4 (*Jinv)[3]) {
+  const V4 c00 = J[1][1] * J[2][2] - J[1][2] * J[2][1], c01 = J[1][2] * J[2][0] - J[1][0] * J[2][2],
+           c02 = J[1][0] * J[2][1] - J[1][1] * J[2][0];
+  const V4 det = J[0][0] * c00 + J[0][1] * c01 + J[0][2] * c02;
+  const V4 inv = 1.0 / det;
+  Jinv[0][0] = c00 * inv;
+  Jinv[1][0] = c01 * inv;
+  Jinv[2][0] = c02 * inv;
+  Jinv[0][1] = (J[0][2] * J[2][1] - J[0][1] * J[2][2]) * inv;
+  Jinv[1][1] = (J[0][0] * J[2][2] - J[0][2] * J[2][0]) * inv;
+  Jinv[2][1] = (J[0][1] * J[2][0] - J[0][0] * J[2][1]) * inv;
+  Jinv[0][2] = (J[0][1] * J[1][2] - J[0][2] * J[1][1]) * inv;
+  Jinv[1][2] = (J[0][2] * J[1][0] - J[0][0] * J[1][2]) * inv;
+  Jinv[2][2] = (J[0][0] * J[1][1] - J[0][1] * J[1][0]) * inv;
+  const V4 n0 = J[0][0] * J[0][0] + J[1][0] * J[1][0] + J[2][0] * J[2][0];
+  const V4 n1 = J[0][1] * J[0][1] + J[1][1] * J[1][1] + J[2][1] * J[2][1];
+  const V4 n2 = J[0][2] * J[0][2] + J[1][2] * J[1][2] + J[2][2] * J[2][2];
+  return det * det > 1e-28 * n0 * n1 * n2;
+}
+
 /**
- * newtonPacked's iteration (the same stopping rules) for the cached maps of four lanes, from
- * per-lane starts. Returns the lanes that converged (a lane mask); X is the last iterate, Jinv the
- * inverse of the Jacobian of the last iteration (at the last iterate of a lane that stopped
- * before it, 1e-7 from it for one that stopped in it): for the next query's predictor.
+ * Newton's inverse map for the cached maps of four lanes, from per-lane starts, with newtonPacked's
+ * stopping rules (residual below 1e-14 of the cell size, or a step below kNewtonTol; singular
+ * Jacobian, a first step beyond kFarStep or |xi| beyond 1e3 fail), and one saving: after a full
+ * step shorter than 1e-3 (the quadratic regime) the next step reuses that step's inverse Jacobian
+ * (a chord step: no Jacobian, no inverse). A chord step s taken at distance d from where the
+ * Jacobian was evaluated leaves an error ~ K d s (K the map's curvature over its Jacobian, O(1) in
+ * a reasonable cell), so it ends the iteration only when s < kNewtonTol and d s <= 1e-14, the
+ * error a full step below kNewtonTol leaves (K kNewtonTol^2); otherwise the next step is full
+ * again. From a predicted start (a few % of a cell from the last answer) a lane then stops after a
+ * full step and a chord step, where full Newton took two full steps.
+ * Returns the lanes that converged (a lane mask); X is the last iterate, Jinv the inverse Jacobian
+ * of the last full step (for the next query's predictor).
  */
-inline B4 newtonCached(const CachedMap4& M, const V4* P, const V4* start, V4* X, V4 (*Jinv)[3]) {
+[[gnu::always_inline]] inline B4 newtonCached(const CachedMap4& M, const V4* P, const V4* start, V4* X, V4 (*Jinv)[3]) {
   constexpr double kRunning = 0, kConverged = 1, kFailed = 2;
   for (int a = 0; a < 3; ++a) X[a] = start[a];
   V4 state = splat4(kRunning);
-  V4 Jl[3][3];  // the last iteration's
+  B4 regular{};
+  V4 moved{};  // distance from where Jinv was evaluated
   const V4 res_tol = 1e-14 * M.size;
+  bool full = true;
   for (int it = 1; it <= elements::kNewtonMaxIter; ++it) {
     V4 x[3];
-    M.eval(X, x, Jl);
+    if (full) {
+      V4 J[3][3];
+      M.eval(X, x, J);
+      regular = invert3(J, Jinv);
+      moved = V4{};
+    } else {
+      M.evalX(X, x);
+    }
     const V4 r[3] = {P[0] - x[0], P[1] - x[1], P[2] - x[2]};
     V4 dxi[3];
-    const B4 ok = elements::detail::solve3Cofactors(Jl, r, dxi);
+    for (int a = 0; a < 3; ++a) dxi[a] = (Jinv[a][0] * r[0] + Jinv[a][1] * r[1]) + Jinv[a][2] * r[2];
     const V4 res = max4(abs4(r[0]), max4(abs4(r[1]), abs4(r[2])));
     const V4 step = max4(abs4(dxi[0]), max4(abs4(dxi[1]), abs4(dxi[2])));
     const B4 run = state == kRunning;
     const B4 small_res = res <= res_tol;
-    const B4 update = run & ~small_res & ok;
+    const B4 update = run & ~small_res & regular;
     for (int a = 0; a < 3; ++a) X[a] = update ? X[a] + dxi[a] : X[a];
     const V4 sum = abs4(X[0]) + abs4(X[1]) + abs4(X[2]);
-    const V4 after_step = step < elements::kNewtonTol ? splat4(kConverged)
-                          : it == 1                   ? (step > kFarStep ? splat4(kFailed) : splat4(kRunning))
-                          : sum < 1e3                 ? splat4(kRunning)
-                                                      : splat4(kFailed);
-    const V4 next = small_res ? splat4(kConverged) : ok ? after_step : splat4(kFailed);
+    const B4 small_step = full ? step < elements::kNewtonTol : (step < elements::kNewtonTol) & (step * moved <= 1e-14);
+    const V4 after_step = small_step                    ? splat4(kConverged)
+                          : it == 1 && step > kFarStep  ? splat4(kFailed)
+                          : sum < 1e3                   ? splat4(kRunning)
+                                                        : splat4(kFailed);
+    const V4 next = small_res ? splat4(kConverged) : regular ? after_step : splat4(kFailed);
     state = run ? next : state;
-    if (!any4(state == kRunning)) break;
+    const B4 running = state == kRunning;
+    if (!any4(running)) break;
+    // a chord step next only after a full step that was short for every lane still running
+    full = !full || any4(running & (step >= 1e-3));
+    moved += step;
   }
-  // J^-1 = cofactor^T / det
-  const V4 c00 = Jl[1][1] * Jl[2][2] - Jl[1][2] * Jl[2][1], c01 = Jl[1][2] * Jl[2][0] - Jl[1][0] * Jl[2][2],
-           c02 = Jl[1][0] * Jl[2][1] - Jl[1][1] * Jl[2][0];
-  const V4 inv = 1.0 / (Jl[0][0] * c00 + Jl[0][1] * c01 + Jl[0][2] * c02);
-  Jinv[0][0] = c00 * inv;
-  Jinv[1][0] = c01 * inv;
-  Jinv[2][0] = c02 * inv;
-  Jinv[0][1] = (Jl[0][2] * Jl[2][1] - Jl[0][1] * Jl[2][2]) * inv;
-  Jinv[1][1] = (Jl[0][0] * Jl[2][2] - Jl[0][2] * Jl[2][0]) * inv;
-  Jinv[2][1] = (Jl[0][1] * Jl[2][0] - Jl[0][0] * Jl[2][1]) * inv;
-  Jinv[0][2] = (Jl[0][1] * Jl[1][2] - Jl[0][2] * Jl[1][1]) * inv;
-  Jinv[1][2] = (Jl[0][2] * Jl[1][0] - Jl[0][0] * Jl[1][2]) * inv;
-  Jinv[2][2] = (Jl[0][0] * Jl[1][1] - Jl[0][1] * Jl[1][0]) * inv;
   return state == kConverged;
+}
+
+/// The lanes of M whose converged xi is inside (within kInsideTol), finite, and (a pyramid) not at
+/// the apex, where its g is 0/0.
+inline B4 insideCached(const CachedMap4& M, const V4* X, V4* violation) {
+  *violation = M.violation(X);
+  return (*violation <= elements::kInsideTol) & (~M.is_pyramid | (1 - X[2] > 1e-9)) & (X[0] == X[0]) &
+         (X[1] == X[1]) & (X[2] == X[2]);
+}
+
+/// The field (components u, v, w[, rho]) of a cache block's lanes at xi.
+template <int components>
+inline void fieldCached(const CachedMap4& M, const V4* X, V4* f) {
+  V4 u[7];
+  M.monomialsAt(X, u);
+  for (int c = 0; c < components; ++c) {
+    const double* F = M.block + kPack * (lane_cache::kField + 8 * c);
+    V4 acc = load4(F);
+    for (int j = 0; j < 7; ++j) acc += load4(F + kPack * (j + 1)) * u[j];
+    f[c] = acc;
+  }
+}
+inline void fieldCached(const CachedMap4& M, const V4* X, int components, V4* f) {
+  if (components == 4)
+    fieldCached<4>(M, X, f);
+  else
+    fieldCached<3>(M, X, f);
 }
 
 /// The centre where Newton starts in a lane's cell when its last xi is unusable (kCentreOf).

@@ -32,7 +32,9 @@ inline V4 load4(const double* p) {
 }
 inline void store4(double* p, V4 v) { std::memcpy(p, &v, sizeof v); }
 inline V4 splat4(double x) { return V4{} + x; }
-inline V4 abs4(V4 v) { return v < 0 ? -v : v; }
+inline V4 abs4(V4 v) {  // the sign bit cleared: one instruction (a compare and select took three)
+  return reinterpret_cast<V4>(reinterpret_cast<B4>(v) & (B4{} + 0x7fffffffffffffffLL));
+}
 inline V4 max4(V4 a, V4 b) { return a > b ? a : b; }
 inline bool any4(B4 m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
 

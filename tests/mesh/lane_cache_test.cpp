@@ -53,16 +53,20 @@ TEST(LaneCache, TheMonomialFormIsEachTypesMapAndShapeFunctions) {
       for (int a = 0; a < 3; ++a)
         for (int k = 0; k < n; ++k) xc[a][k] = X[k][a];
       md::monomials(kind, f, mono_f);
-      md::CachedMap4 M;
+      // one lane's entry repeated in the four lanes of a block
+      double block[4 * lc::columns(3)] = {};
+      auto put = [&](int k, double v) {
+        for (int l = 0; l < 4; ++l) block[4 * k + l] = v;
+      };
       for (int a = 0; a < 3; ++a) {
         double mono[8];
         md::monomials(kind, xc[a], mono);
-        M.X0[a] = md::splat4(mono[0]);
-        for (int j = 0; j < 7; ++j) M.A[j][a] = md::splat4(mono[j + 1]);
+        put(lc::kX0 + a, mono[0]);
+        for (int j = 0; j < 7; ++j) put(lc::kMap + 3 * j + a, mono[j + 1]);
       }
-      M.kind = md::splat4(kind);
-      M.c = md::splat4(kind == 2 ? 0.5 : 0.0);
-      M.k = md::splat4(kind == 2 ? 1.0 : 0.0);
+      put(lc::kKind, kind);
+      put(lc::kSize, 1);
+      const md::CachedMap4 M(block);
       double xi[3];
       randomInside(t, rng, xi);
       // interpolation: sum N_k f_k against F0 + sum F_j u_j
@@ -125,7 +129,7 @@ struct Lanes {
   std::vector<std::uint8_t> active, flag;
   std::vector<std::int32_t> cell;
   Lanes(std::size_t n_, std::size_t columns_)
-      : n(n_), columns(columns_), x(n), y(n), z(n), u(n), v(n), w(n), rho(n), cache(columns * (n + 3) / 4 * 4, 0.0),
+      : n(n_), columns(columns_), x(n), y(n), z(n), u(n), v(n), w(n), rho(n), cache(columns * ((n + 3) / 4 * 4), 0.0),
         xi(3 * n, std::nan("")),
         active(n, 1), flag(n), cell(n, -1) {}
   void sample(const MeshFlowField& f, bool cached) {
