@@ -16,6 +16,10 @@ std::uint64_t nextFlowFieldId() {
 
 FlowField::FlowField() : id_(nextFlowFieldId()) {}
 FlowField::FlowField(const FlowField&) : id_(nextFlowFieldId()) {}
+FlowField& FlowField::operator=(const FlowField&) {
+  id_ = nextFlowFieldId();
+  return *this;
+}
 
 PointSample samplePoint(const FlowField& field, const Vec3& p, std::int32_t* cell) {
   double x = p[0], y = p[1], z = p[2];

@@ -53,7 +53,7 @@ class FlowField {
  public:
   FlowField();
   FlowField(const FlowField&);
-  FlowField& operator=(const FlowField&) { return *this; }  // keeps this field's id
+  FlowField& operator=(const FlowField&);  // a new id: the contents changed
   virtual ~FlowField() = default;
   /// Fills u, v, w (and rho, flag, cell) for the active lanes of q.
   virtual void sample(const FlowQuery& q) const = 0;
@@ -65,8 +65,8 @@ class FlowField {
   /// Columns of FlowQuery::cache sample() uses (0: none, the default): the cache of n lanes
   /// holds ceil(n / kFlowCacheBlock) * kFlowCacheBlock * laneCacheColumns() doubles.
   virtual std::size_t laneCacheColumns() const { return 0; }
-  /// Unique to this field object for the process' lifetime (a copy gets its own): who may read a
-  /// FlowQuery::cache, which a field at the address of a destroyed one must not.
+  /// Unique to this field object for the process' lifetime (a copy, or an assignment, gets a new
+  /// one): who may read a FlowQuery::cache, which a field at the address of a destroyed one must not.
   std::uint64_t id() const { return id_; }
 
  private:

@@ -78,6 +78,16 @@ void MeshFlowField::init() {
   }
 }
 
+namespace {
+/// No face of cell c is on the hull.
+bool interiorCell(const UnstructuredMesh& m, std::int32_t c) {
+  for (int f = 0; f < m.faceCount(c); ++f)
+    if (UnstructuredMesh::isBoundary(m.neighbour(c, f))) return false;
+  return true;
+}
+
+}  // namespace
+
 std::size_t MeshFlowField::laneCacheColumns() const {
   return mesh_->dimension() == 3 ? detail::lane_cache::columns(mesh_->hasDensity() ? 4 : 3) : 0;
 }
@@ -116,6 +126,7 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
   const UnstructuredMesh& m = *mesh_;
   const int comps = m.hasDensity() ? 4 : 3;
   const std::size_t block_doubles = kPack * laneCacheColumns();
+  const double tag = lc::fieldTag(id());
   // The lanes the cache does not settle, located together (findBatch packs their cells by type):
   // the lane, the cell its search starts in, and whether its Newton start is its last xi.
   constexpr int kMaxPending = 256;
@@ -139,7 +150,7 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
       double* block = q.cache + (i / kPack) * block_doubles;
       const int kind = loc[k].status == LocateStatus::Inside ? detail::laneCacheKind(m.cellType(loc[k].cell)) : -1;
       if (kind >= 0)
-        detail::fillLaneCache(m, loc[k].cell, kind, comps, block, int(i % kPack));
+        detail::fillLaneCache(m, tag, loc[k].cell, kind, comps, block, int(i % kPack));
       else
         block[kPack * lc::kKey + i % kPack] = 0;
     }
@@ -152,12 +163,12 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
   for (std::size_t i = 0; i < q.n; i += kPack) {
     const int lanes = int(std::min<std::size_t>(kPack, q.n - i));
     double* block = q.cache + (i / kPack) * block_doubles;
-    // The lanes in their cached cell: active, and the key is their cell hint + 1.
+    // The lanes in their cached cell: active, and the key is this field's for their cell hint.
     B4 hit{};
     if (lanes == kPack) {
       const std::int32_t* h = q.cell + i;
       const V4 hv = {double(h[0]), double(h[1]), double(h[2]), double(h[3])};
-      hit = (hv >= 0) & (detail::load4(block + kPack * lc::kKey) == hv + 1);
+      hit = (hv >= 0) & (detail::load4(block + kPack * lc::kKey) == hv + (tag + 1));
       if (q.active) {
         std::uint32_t a4;
         std::memcpy(&a4, q.active + i, sizeof a4);
@@ -167,7 +178,9 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
     } else {
       for (int l = 0; l < lanes; ++l) {
         const std::int32_t h = q.cell[i + std::size_t(l)];
-        hit[l] = (!q.active || q.active[i + std::size_t(l)]) && h >= 0 && block[kPack * lc::kKey + l] == double(h) + 1 ? -1 : 0;
+        hit[l] = (!q.active || q.active[i + std::size_t(l)]) && h >= 0 && block[kPack * lc::kKey + l] == lc::keyOf(tag, h)
+                     ? -1
+                     : 0;
       }
     }
     if (!(hit[0] & hit[1] & hit[2] & hit[3]))
@@ -186,11 +199,16 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
     // without evaluating the map): one iteration fewer for a point a few % of a cell from the last.
     V4 pred[3], pc[3], Jinv[3][3];
     for (int a = 0; a < 3; ++a) pc[a] = detail::load4(block + kPack * (lc::kPLast + a)) - M.X0[a];
+    V4 move{};
     for (int a = 0; a < 3; ++a) {
-      pred[a] = detail::load4(block + kPack * (lc::kXiLast + a));
-      for (int b = 0; b < 3; ++b) pred[a] += detail::load4(block + kPack * (lc::kJinv + 3 * a + b)) * (pl[b] - pc[b]);
+      V4 d{};
+      for (int b = 0; b < 3; ++b) d += detail::load4(block + kPack * (lc::kJinv + 3 * a + b)) * (pl[b] - pc[b]);
+      pred[a] = detail::load4(block + kPack * (lc::kXiLast + a)) + d;
+      move = detail::max4(move, detail::abs4(d));
     }
-    const B4 predicted = (pred[0] == pred[0]) & (pred[1] == pred[1]) & (pred[2] == pred[2]) &
+    // (NaN fails: no prediction. A move of half a cell or more, e.g. a lane whose point jumped while
+    // it kept its cell hint, is an extrapolation, not a prediction.)
+    const B4 predicted = (move < 0.5) & (pred[0] == pred[0]) & (pred[1] == pred[1]) & (pred[2] == pred[2]) &
                          (~M.is_pyramid | (pred[2] < 0.9));
     for (int a = 0; a < 3; ++a) start[a] = pred[a];
     if (!(predicted[0] & predicted[1] & predicted[2] & predicted[3])) {
@@ -202,7 +220,7 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
       const B4 use = finite & (M.violation(given) <= 1e-6) & (~M.is_pyramid | (given[2] < 0.9));
       for (int a = 0; a < 3; ++a) start[a] = predicted ? pred[a] : use ? given[a] : detail::centreOf(M.kind, a);
     }
-    const B4 converged = detail::newtonCached(M, pl, start, X, Jinv);
+    const B4 converged = detail::newtonCached(M, pl, start, hit, X, Jinv);
     V4 violation, f[4];
     const B4 ok = detail::insideCached(M, X, &violation);
     detail::fieldCached(M, X, comps, f);
@@ -243,18 +261,18 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
         continue;
       }
       const std::int32_t c = q.cell[il];
-      if (converged[l] && violation[l] > elements::kInsideTol) {
-        // Just outside its cell (converged, a small step of a trajectory): the walk goes on from
-        // the neighbour across the violated parametric face, as the walk would for a point next to
-        // its cell, without testing this cell again. A hull face: the locator decides from here.
+      if (converged[l] && violation[l] > elements::kInsideTol && interiorCell(m, c)) {
+        // Just outside an interior cell (converged, a small step of a trajectory): the walk goes
+        // on from the neighbour across the violated parametric face, without testing this cell
+        // again. (The locator's own test may pick the face whose plane the point is clearly
+        // beyond instead; inside the mesh either walk ends in the cell that holds the point. Next
+        // to the hull, where the face decides between a wall hit and the far field, the locator
+        // decides from the cell itself, exactly as without the cache.)
         const double x3[3] = {X[0][l], X[1][l], X[2][l]};
         int face;
         elements::violation(m.cellType(c), x3, &face);
-        const std::int32_t nb = m.neighbour(c, face);
-        if (!UnstructuredMesh::isBoundary(nb)) {
-          defer(il, nb, false);
-          continue;
-        }
+        defer(il, m.neighbour(c, face), false);
+        continue;
       }
       defer(il, c, true);
     }

@@ -39,7 +39,9 @@ struct MeshFlowOptions {
  * For a point outside, q.cell[i] is set to the hull cell the search ended in, so that the next
  * query of a fragment moving nearby walks from there; boundaryAt() names the boundary crossed.
  * With q.cache (and q.cell, q.xi) a lane found inside its cached cell reads no mesh data; the
- * answers are those without it to round-off (the same cell, xi and velocity to ~1e-14).
+ * answers are those without it to round-off (the same cell for a point inside, xi to ~1e-12 and
+ * the velocity to the same relative accuracy); a point outside gets the same flag, but the hull
+ * cell it is left with may be another one of the same search's end.
  * Thread-safe: sample() may run concurrently on different queries.
  */
 class MeshFlowField final : public kernel::FlowField {

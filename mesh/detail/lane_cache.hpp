@@ -11,9 +11,11 @@
 // 3.1-3.28; the hexahedron uses all eight, a wedge drops ab and abt, a tetrahedron keeps the
 // linear ones, a pyramid is linear plus its rational term g). Only a lane that this cached test
 // finds inside (Newton converged by newtonPacked's rules, inside by kInsideTol) takes its answer;
-// every other lane goes to CellLocator::findBatch, which tests the same cell again from scratch.
-// So the cache changes answers only at round-off (xi and the velocity in the last bits), never
-// the cell; cell_locator.hpp's find() stays the reference.
+// every other lane goes to CellLocator::findBatch: from the neighbour across the violated face
+// when the lane has just left an interior cell, else from the same cell, tested again from
+// scratch. So the cache changes answers at round-off (xi to ~1e-12,
+// the velocity in the last bits), never the cell of a point inside; cell_locator.hpp's find()
+// stays the reference.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -28,7 +30,7 @@ namespace icetraj::mesh::detail {
 /// The columns of one lane's entry (FlowQuery::cache: blocks of kPack lanes, column k of lane l of
 /// a block at block[kPack * k + l]).
 namespace lane_cache {
-constexpr int kKey = 0;     // cell + 1 (0: empty; a zero-filled cache holds nothing)
+constexpr int kKey = 0;     // keyOf(field tag, cell) (0: empty; a zero-filled cache holds nothing)
 constexpr int kKind = 1;    // 0 hexahedron, 1 wedge, 2 pyramid, 3 tetrahedron
 constexpr int kSize = 2;    // the map's size (residual tolerance, as PackedMap::size)
 constexpr int kX0 = 3;      // node 0, 3 columns
@@ -39,6 +41,12 @@ constexpr int kPLast = 30;   // its point, 3 columns
 constexpr int kJinv = 33;    // the inverse Jacobian of Newton's last step there, (J^-1)[a][b] at kJinv + 3 a + b;
                              // NaN at kJinv: none (the cell was just entered)
 constexpr int kField = 42;   // F[c][j] at kField + 8 c + j, c = u, v, w (, rho), j = 0 constant, 1..7 as A
+/// The key of cell c's entry filled by a field with tag (1 .. 2^21, from FlowField::id): one
+/// exact double per (field, cell), so that a cache another field filled on the same mesh (two
+/// solutions on one grid sharing a caller's FlowQuery::cache) is never read as this one's.
+constexpr double kTagUnit = 2147483648.0;  // 2^31 > any cell + 1
+inline double fieldTag(std::uint64_t id) { return double(id % (1u << 21) + 1) * kTagUnit; }
+inline double keyOf(double tag, std::int32_t c) { return tag + double(c) + 1; }
 /// Columns for a field of 3 (velocity) or 4 (and density) components.
 constexpr std::size_t columns(int components) { return std::size_t(kField + 8 * components); }
 }  // namespace lane_cache
@@ -91,9 +99,11 @@ inline void monomials(int kind, const double* f, double* m) {
   }
 }
 
-/// Fills lane l (0..kPack) of a cache block with cell c (kind = laneCacheKind of its type, >= 0);
+/// Fills lane l (0..kPack) of a cache block with cell c (kind = laneCacheKind of its type, >= 0)
+/// for the field with the given tag (fieldTag);
 /// components 3 or 4 (u, v, w and rho, from the node records).
-inline void fillLaneCache(const UnstructuredMesh& m, std::int32_t c, int kind, int components, double* block, int l) {
+inline void fillLaneCache(const UnstructuredMesh& m, double tag, std::int32_t c, int kind, int components, double* block,
+                          int l) {
   using namespace lane_cache;
   static constexpr int kNodesOf[4] = {8, 6, 5, 4};
   const int n = kNodesOf[kind];
@@ -104,7 +114,7 @@ inline void fillLaneCache(const UnstructuredMesh& m, std::int32_t c, int kind, i
     for (int a = 0; a < 7; ++a) v[a][k] = r[a];
   }
   auto col = [&](int k) -> double& { return block[kPack * k + l]; };
-  col(kKey) = double(c) + 1;
+  col(kKey) = keyOf(tag, c);
   col(kKind) = kind;
   double size = 0;
   for (int i = 0; i < 3; ++i) {
@@ -225,13 +235,14 @@ inline B4 invert3(const V4 (*J)[3], V4 (*Jinv)[3]) {
  * error a full step below kNewtonTol leaves (K kNewtonTol^2); otherwise the next step is full
  * again. From a predicted start (a few % of a cell from the last answer) a lane then stops after a
  * full step and a chord step, where full Newton took two full steps.
- * Returns the lanes that converged (a lane mask); X is the last iterate, Jinv the inverse Jacobian
- * of the last full step (for the next query's predictor).
+ * Only the given lanes iterate. Returns the lanes that converged (a lane mask); X is the last
+ * iterate, Jinv the inverse Jacobian of the last full step (for the next query's predictor).
  */
-[[gnu::always_inline]] inline B4 newtonCached(const CachedMap4& M, const V4* P, const V4* start, V4* X, V4 (*Jinv)[3]) {
+[[gnu::always_inline]] inline B4 newtonCached(const CachedMap4& M, const V4* P, const V4* start, B4 lanes, V4* X,
+                                              V4 (*Jinv)[3]) {
   constexpr double kRunning = 0, kConverged = 1, kFailed = 2;
   for (int a = 0; a < 3; ++a) X[a] = start[a];
-  V4 state = splat4(kRunning);
+  V4 state = lanes ? splat4(kRunning) : splat4(kFailed);  // the other lanes do not hold the loop
   B4 regular{};
   V4 moved{};  // distance from where Jinv was evaluated
   const V4 res_tol = 1e-14 * M.size;

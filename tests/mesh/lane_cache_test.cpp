@@ -86,8 +86,11 @@ TEST(LaneCache, TheMonomialFormIsEachTypesMapAndShapeFunctions) {
       jacobian(t, X, xi, J);
       V4 x4[3], J4[3][3];
       M.eval(X4, x4, J4);
+      V4 xo[3];
+      M.evalX(X4, xo);
       for (int a = 0; a < 3; ++a) {
         EXPECT_NEAR(x4[a][0] + M.X0[a][0], x[a], 1e-12) << "kind " << kind;
+        EXPECT_NEAR(xo[a][0], x4[a][0], 1e-13) << "kind " << kind;  // the chord step's residual: the same map
         for (int b = 0; b < 3; ++b) EXPECT_NEAR(J4[a][b][0], J[a][b], 1e-12) << "kind " << kind << " J" << a << b;
       }
       // the inside test
@@ -148,61 +151,130 @@ struct Lanes {
   double& entry(int k, std::size_t i) { return cache[(i / 4) * 4 * columns + 4 * std::size_t(k) + i % 4]; }
 };
 
-// Along random paths through meshes of each type (and the mixed one), leaving through walls and
-// the far field, with inactive lanes and a lane count that is not a multiple of four: the
-// cached sample gives each lane the flag of the uncached one, inside the same cell, and its velocity, density
-// and xi to round-off.
+struct SamplingCase {
+  BlockMix mix;
+  bool density;
+  std::size_t lanes;
+  double first_layer;  // > 0: boundary-layer cells of aspect ratio ~ 1 / (6 first_layer) at the wall
+};
+
+/// The mesh of a SamplingCase (6^3 blocks, jitter 0.15).
+std::shared_ptr<const UnstructuredMesh> samplingMesh(const SamplingCase& c) {
+  if (c.first_layer <= 0) return mixedMesh(c.mix, 0.15, c.density);
+  BlockSpec s;
+  s.nx = s.ny = s.nz = 6;
+  s.jitter = 0.15;
+  s.mix = c.mix;
+  s.first_layer = c.first_layer;
+  RawMesh raw = blockMesh(s);
+  addLinearField(raw, "U", 3, kA, kG, false);
+  return std::make_shared<const UnstructuredMesh>(buildMesh(raw, MeshOptions{}));
+}
+
+// Along random paths through meshes of each type (and the mixed one, and a boundary-layer one),
+// leaving through the wall (z = 0) and the far field, with inactive lanes and lane counts that are
+// not a multiple of four (and more lanes than sample() locates at once): the cached sample gives
+// each lane the flag of the uncached one, inside the same cell, its velocity, density and xi to
+// round-off, and leaves inactive lanes alone. Most answers come from the cache: a mirror of the
+// cached lanes whose cached velocity is offset by +1000 shows which.
 TEST(LaneCache, SamplingWithTheCacheGivesWhatSamplingWithoutItGives) {
-  const BlockMix mixes[5] = {BlockMix::Mixed, BlockMix::Hexahedra, BlockMix::Wedges, BlockMix::Pyramids,
-                             BlockMix::Tetrahedra};
-  for (const BlockMix mix : mixes)
-    for (const bool density : {true, false}) {
-      const auto mesh = mixedMesh(mix, 0.15, density);
-      const MeshFlowField field(mesh);
-      constexpr std::size_t kN = 203;
-      Lanes with(kN, field.laneCacheColumns()), without(kN, 0);
-      ASSERT_EQ(field.laneCacheColumns(), lc::columns(density ? 4 : 3));
-      std::mt19937_64 rng(5);
-      std::uniform_real_distribution<double> U(0.02, 0.98), D(-1, 1);
-      std::vector<double> dx(kN), dy(kN), dz(kN);
-      for (std::size_t i = 0; i < kN; ++i) {
-        with.x[i] = without.x[i] = U(rng), with.y[i] = without.y[i] = U(rng), with.z[i] = without.z[i] = U(rng);
-        const double step = (i % 3 == 0 ? 0.3 : 0.04) / 6;  // of a cell: 30% or 4%
-        dx[i] = step * D(rng), dy[i] = step * D(rng), dz[i] = step * D(rng);
-        with.active[i] = without.active[i] = i % 17 != 5;
-      }
-      long cached_lanes = 0, compared = 0;
-      for (int step = 0; step < 120; ++step) {
-        with.sample(field, true);
-        without.sample(field, false);
-        for (std::size_t i = 0; i < kN; ++i) {
-          if (!with.active[i]) continue;
-          SCOPED_TRACE(testing::Message() << "mix " << int(mix) << " step " << step << " lane " << i);
-          ASSERT_EQ(with.flag[i], without.flag[i]);
-          // (outside, the cell is the hull cell the search ended in, which depends on the path)
-          if (with.flag[i] != ik::kFlowOk) continue;
-          ASSERT_EQ(with.cell[i], without.cell[i]);
-          ++compared;
-          EXPECT_NEAR(with.u[i], without.u[i], 1e-11);
-          EXPECT_NEAR(with.v[i], without.v[i], 1e-11);
-          EXPECT_NEAR(with.w[i], without.w[i], 1e-11);
-          if (density) {
-            EXPECT_NEAR(with.rho[i], without.rho[i], 1e-13);
-          }
-          for (int a = 0; a < 3; ++a) EXPECT_NEAR(with.xi[a * kN + i], without.xi[a * kN + i], 1e-12);
-          cached_lanes += with.entry(lc::kKey, i) == double(with.cell[i]) + 1;
-        }
-        for (std::size_t i = 0; i < kN; ++i) {
-          with.x[i] = without.x[i] = with.x[i] + dx[i];
-          with.y[i] = without.y[i] = with.y[i] + dy[i];
-          with.z[i] = without.z[i] = with.z[i] + dz[i];
-        }
-      }
-      EXPECT_GT(compared, 5000);
-      EXPECT_GT(cached_lanes, compared * 9 / 10);  // the cache holds the lane's cell nearly always
-      // and inactive lanes were not touched
-      for (std::size_t i = 5; i < kN; i += 17) EXPECT_EQ(with.entry(lc::kKey, i), 0.0);
+  const SamplingCase cases[] = {
+      {BlockMix::Mixed, true, 203, 0},      {BlockMix::Mixed, false, 203, 0},
+      {BlockMix::Hexahedra, true, 203, 0},  {BlockMix::Wedges, false, 203, 0},
+      {BlockMix::Pyramids, true, 203, 0},   {BlockMix::Tetrahedra, false, 203, 0},
+      {BlockMix::Mixed, false, 601, 0},     {BlockMix::Hexahedra, false, 203, 1.0 / 6 / 200},
+      {BlockMix::Mixed, false, 203, 1.0 / 6 / 50},
+  };
+  for (const SamplingCase& sc : cases) {
+    SCOPED_TRACE(testing::Message() << "mix " << int(sc.mix) << " density " << sc.density << " lanes " << sc.lanes
+                                    << " first layer " << sc.first_layer);
+    const auto mesh = samplingMesh(sc);
+    const MeshFlowField field(mesh);
+    const std::size_t kN = sc.lanes;
+    Lanes with(kN, field.laneCacheColumns()), without(kN, 0), mirror(kN, field.laneCacheColumns());
+    ASSERT_EQ(field.laneCacheColumns(), lc::columns(sc.density ? 4 : 3));
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> U(0.02, 0.98), D(-1, 1);
+    std::vector<double> dx(kN), dy(kN), dz(kN);
+    for (std::size_t i = 0; i < kN; ++i) {
+      with.x[i] = U(rng), with.y[i] = U(rng), with.z[i] = sc.first_layer > 0 ? 0.02 * U(rng) : U(rng);
+      const double step = (i % 3 == 0 ? 0.3 : 0.04) / 6;  // of a cell: 30% or 4%
+      dx[i] = step * D(rng), dy[i] = step * D(rng), dz[i] = step * D(rng);
+      if (sc.first_layer > 0) dz[i] = -std::fabs(dz[i]) * 0.05;  // slowly down into the wall
+      with.active[i] = i % 17 != 5;
     }
+    without.x = with.x, without.y = with.y, without.z = with.z, without.active = with.active;
+    long from_cache = 0, compared = 0;
+    for (int step = 0; step < 120; ++step) {
+      // the mirror: this query of the cached lanes with every cached velocity offset by +1000
+      mirror.x = with.x, mirror.y = with.y, mirror.z = with.z, mirror.active = with.active;
+      mirror.cell = with.cell, mirror.xi = with.xi, mirror.cache = with.cache;
+      for (std::size_t i = 0; i < kN; ++i) mirror.entry(lc::kField, i) += 1000;
+      mirror.sample(field, true);
+      for (std::size_t i = 0; i < kN; ++i)
+        if (!with.active[i]) with.u[i] = -77, with.flag[i] = 99, with.cell[i] = -5;
+      with.sample(field, true);
+      without.sample(field, false);
+      for (std::size_t i = 0; i < kN; ++i) {
+        SCOPED_TRACE(testing::Message() << "step " << step << " lane " << i);
+        if (!with.active[i]) {
+          ASSERT_EQ(with.u[i], -77);
+          ASSERT_EQ(with.flag[i], 99);
+          ASSERT_EQ(with.cell[i], -5);
+          ASSERT_EQ(with.entry(lc::kKey, i), 0.0);
+          with.cell[i] = -1;
+          continue;
+        }
+        ASSERT_EQ(with.flag[i], without.flag[i]);
+        // (outside, the cell is the hull cell the search ended in, which depends on the path)
+        if (with.flag[i] != ik::kFlowOk) continue;
+        ASSERT_EQ(with.cell[i], without.cell[i]);
+        ++compared;
+        EXPECT_NEAR(with.u[i], without.u[i], 1e-11);
+        EXPECT_NEAR(with.v[i], without.v[i], 1e-11);
+        EXPECT_NEAR(with.w[i], without.w[i], 1e-11);
+        if (sc.density) {
+          EXPECT_NEAR(with.rho[i], without.rho[i], 1e-13);
+        }
+        for (int a = 0; a < 3; ++a) EXPECT_NEAR(with.xi[a * kN + i], without.xi[a * kN + i], 1e-12);
+        if (std::fabs(mirror.u[i] - with.u[i] - 1000) < 1e-6) {
+          ++from_cache;
+        } else {
+          EXPECT_NEAR(mirror.u[i], with.u[i], 1e-11);  // else the same answer, from the mesh
+        }
+      }
+      for (std::size_t i = 0; i < kN; ++i) {
+        with.x[i] = without.x[i] = with.x[i] + dx[i];
+        with.y[i] = without.y[i] = with.y[i] + dy[i];
+        with.z[i] = without.z[i] = with.z[i] + dz[i];
+      }
+    }
+    EXPECT_GT(compared, 4000);
+    EXPECT_GT(from_cache, compared / 2);  // two lanes in three move 4% of a cell per query
+  }
+}
+
+// Two fields on one mesh (two solutions on one grid) sampled through one cache: each lane gets
+// the field it asks, never the other's cached cell.
+TEST(LaneCache, AFieldDoesNotReadAnotherFieldsEntries) {
+  BlockSpec s;
+  s.nx = s.ny = s.nz = 4;
+  RawMesh raw = blockMesh(s);
+  RawMesh raw2 = raw;
+  addLinearField(raw, "U", 3, kA, kG, false);
+  const double a2[3] = {-5, 1, 2};
+  addLinearField(raw2, "U", 3, a2, kG, false);
+  const MeshFlowField f1(buildMesh(raw)), f2(buildMesh(raw2));
+  Lanes L(8, f1.laneCacheColumns());
+  for (std::size_t i = 0; i < 8; ++i) L.x[i] = 0.1 + 0.1 * double(i), L.y[i] = 0.4, L.z[i] = 0.6;
+  L.sample(f1, true);
+  L.sample(f1, true);  // now answered from f1's entries
+  L.sample(f2, true);  // the same cells, the same cache
+  for (std::size_t i = 0; i < 8; ++i) {
+    const Vec3 want = f2.velocityAt({L.x[i], L.y[i], L.z[i]});
+    EXPECT_NEAR(L.u[i], want[0], 1e-11) << i;
+    EXPECT_NEAR(L.v[i], want[1], 1e-11) << i;
+  }
 }
 
 // A lane inside its cached cell is answered from the cache alone: a changed cached coefficient
@@ -218,10 +290,10 @@ TEST(LaneCache, ALaneInItsCachedCellIsAnsweredFromTheCache) {
   for (std::size_t i = 0; i < 8; ++i) L.entry(lc::kField, i) += 1000;  // F[u][0], the constant term of u
   L.sample(field, true);
   for (std::size_t i = 0; i < 8; ++i) EXPECT_NEAR(L.u[i], u0[i] + 1000, 1e-9) << i;
-  for (std::size_t i = 0; i < 8; ++i) L.entry(lc::kKey, i) = double(L.cell[i]) + 2;  // another cell
+  for (std::size_t i = 0; i < 8; ++i) L.entry(lc::kKey, i) += 1;  // another cell's key
   L.sample(field, true);
   for (std::size_t i = 0; i < 8; ++i) EXPECT_NEAR(L.u[i], u0[i], 1e-11) << i;  // read from the mesh, refilled
-  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(L.entry(lc::kKey, i), double(L.cell[i]) + 1);
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(L.entry(lc::kKey, i), lc::keyOf(lc::fieldTag(field.id()), L.cell[i]));
 }
 
 // Every type reproduces a linear field exactly through the cached path too (the thesis' check of
