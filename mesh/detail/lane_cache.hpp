@@ -260,8 +260,8 @@ inline B4 invert3(const V4 (*J)[3], V4 (*Jinv)[3]) {
     const V4 r[3] = {P[0] - x[0], P[1] - x[1], P[2] - x[2]};
     V4 dxi[3];
     for (int a = 0; a < 3; ++a) dxi[a] = (Jinv[a][0] * r[0] + Jinv[a][1] * r[1]) + Jinv[a][2] * r[2];
-    const V4 res = max4(abs4(r[0]), max4(abs4(r[1]), abs4(r[2])));
-    const V4 step = max4(abs4(dxi[0]), max4(abs4(dxi[1]), abs4(dxi[2])));
+    const V4 res = maxAbs3(r);
+    const V4 step = maxAbs3(dxi);
     const B4 run = state == kRunning;
     const B4 small_res = res <= res_tol;
     const B4 update = run & ~small_res & regular;

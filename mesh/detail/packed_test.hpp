@@ -37,6 +37,8 @@ inline V4 abs4(V4 v) {  // the sign bit cleared: one instruction (a compare and 
 }
 inline V4 max4(V4 a, V4 b) { return a > b ? a : b; }
 inline bool any4(B4 m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
+/// max(|v0|, |v1|, |v2|) lane by lane: Newton's residual and step norms.
+inline V4 maxAbs3(const V4* v) { return max4(abs4(v[0]), max4(abs4(v[1]), abs4(v[2]))); }
 
 /// Per-lane forward maps x(xi) - X0 of kPack cells of one type, lanes in the vector elements.
 template <CellType T>
@@ -228,8 +230,8 @@ inline void newtonPacked(const Map& M, const double (*pl)[kPack], const double (
     const B4 ok = elements::detail::solve3Cofactors(J, r, dxi);
     // newtonLocal's order: residual small -> converged (xi kept); singular -> stop (xi kept);
     // else step, then step small -> converged, first step far -> Far, |xi| huge -> diverged.
-    const V4 res = max4(abs4(r[0]), max4(abs4(r[1]), abs4(r[2])));
-    const V4 step = max4(abs4(dxi[0]), max4(abs4(dxi[1]), abs4(dxi[2])));
+    const V4 res = maxAbs3(r);
+    const V4 step = maxAbs3(dxi);
     const B4 run = state == kRunning;
     const B4 small_res = res <= res_tol;
     const B4 update = run & ~small_res & ok;

@@ -254,17 +254,25 @@ TEST(LaneCache, SamplingWithTheCacheGivesWhatSamplingWithoutItGives) {
   }
 }
 
+/// Two solutions on one 4^3 hexahedral grid: the same cells, velocities kA + kG x and
+/// (-5, 1, 2) + kG x.
+struct TwoFields {
+  static RawMesh grid(const double* a) {
+    BlockSpec s;
+    s.nx = s.ny = s.nz = 4;
+    RawMesh raw = blockMesh(s);
+    addLinearField(raw, "U", 3, a, kG, false);
+    return raw;
+  }
+  static constexpr double kA2[3] = {-5, 1, 2};
+  MeshFlowField f1{buildMesh(grid(kA))}, f2{buildMesh(grid(kA2))};
+};
+
 // Two fields on one mesh (two solutions on one grid) sampled through one cache: each lane gets
 // the field it asks, never the other's cached cell.
 TEST(LaneCache, AFieldDoesNotReadAnotherFieldsEntries) {
-  BlockSpec s;
-  s.nx = s.ny = s.nz = 4;
-  RawMesh raw = blockMesh(s);
-  RawMesh raw2 = raw;
-  addLinearField(raw, "U", 3, kA, kG, false);
-  const double a2[3] = {-5, 1, 2};
-  addLinearField(raw2, "U", 3, a2, kG, false);
-  const MeshFlowField f1(buildMesh(raw)), f2(buildMesh(raw2));
+  const TwoFields two;
+  const MeshFlowField &f1 = two.f1, &f2 = two.f2;
   Lanes L(8, f1.laneCacheColumns());
   for (std::size_t i = 0; i < 8; ++i) L.x[i] = 0.1 + 0.1 * double(i), L.y[i] = 0.4, L.z[i] = 0.6;
   L.sample(f1, true);
@@ -326,14 +334,8 @@ TEST(LaneCache, ALinearFieldIsReproducedExactlyFromTheCache) {
 // another on the same mesh with a different velocity gets the second field's velocity, not the
 // cached first one's.
 TEST(LaneCache, ABatchSteppedInAnotherFieldDoesNotReadTheFirstOnesCache) {
-  BlockSpec s;
-  s.nx = s.ny = s.nz = 4;
-  RawMesh raw = blockMesh(s);
-  RawMesh raw2 = raw;
-  addLinearField(raw, "U", 3, kA, kG, false);
-  const double a2[3] = {-5, 1, 2};
-  addLinearField(raw2, "U", 3, a2, kG, false);
-  const MeshFlowField f1(buildMesh(raw)), f2(buildMesh(raw2));
+  const TwoFields two;
+  const MeshFlowField &f1 = two.f1, &f2 = two.f2;
   ik::IntegratorConfig cfg;
   cfg.model = ik::Model::Dof3;
   cfg.dt = 1e-4;
