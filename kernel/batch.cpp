@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "kernel/error.hpp"
+#include "kernel/flowfield.hpp"
 
 namespace icetraj::kernel {
 
@@ -162,6 +163,15 @@ void ParticleBatch::moveLane(std::size_t from, std::size_t to) {
   t_[to] = t_[from];
   cell_[to] = cell_[from];
   for (int a = 0; a < 3; ++a) xi_[std::size_t(a) * np_ + to] = xi_[std::size_t(a) * np_ + from];
+  if (!flow_cache_.empty()) {
+    // the lane's entry of the flowfield's cache goes with it (FlowQuery::cache's block layout): its
+    // last answer there is the next query's Newton start, so a lane's bits must not depend on
+    // whether a driver moved it
+    constexpr std::size_t B = kFlowCacheBlock;
+    const std::size_t columns = flow_cache_.size() / np_;
+    auto at = [&](std::size_t k, std::size_t i) -> double& { return flow_cache_[(i / B) * B * columns + B * k + i % B]; };
+    for (std::size_t k = 0; k < columns; ++k) at(k, to) = at(k, from);
+  }
   status_[to] = status_[from];
   events_[to] = events_[from];
   last_switch_[to] = last_switch_[from];

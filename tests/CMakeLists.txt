@@ -55,20 +55,26 @@ endforeach()
 
 # The same Monte Carlo with 1 and 2 threads, and with 64 and 1024 lanes per thread: samples.csv
 # (and footprint.csv) must be byte-identical (CASES.md: whatever the thread or process count).
-icetraj_smoke_test(plate_2d_mc_threads1 plate_2d_mc ARGS "--threads 1 --batch-size 16" FIXTURE mc_threads)
-icetraj_smoke_test(plate_2d_mc_threads2 plate_2d_mc ARGS "--threads 2 --batch-size 16" FIXTURE mc_threads)
-icetraj_smoke_test(plate_2d_mc_batch64 plate_2d_mc ARGS "--threads 2 --batch-size 64" FIXTURE mc_batch)
-icetraj_smoke_test(plate_2d_mc_batch1024 plate_2d_mc ARGS "--threads 2 --batch-size 1024" FIXTURE mc_batch)
-foreach(pair "threads;threads1;threads2;mc_threads" "batch_size;batch64;batch1024;mc_batch")
-  list(GET pair 0 what)
-  list(GET pair 1 a)
-  list(GET pair 2 b)
-  list(GET pair 3 fixture)
-  foreach(file samples footprint)
-    add_test(NAME determinism_${what}_${file}_csv
-             COMMAND ${CMAKE_COMMAND} -E compare_files ${ICETRAJ_SMOKE_OUT}/plate_2d_mc_${a}/${file}.csv
-                     ${ICETRAJ_SMOKE_OUT}/plate_2d_mc_${b}/${file}.csv)
-    set_tests_properties(determinism_${what}_${file}_csv PROPERTIES LABELS "smoke;determinism" FIXTURES_REQUIRED ${fixture})
+# plate_2d_mc in uniform flow; mesh_6dof_mc in a mesh flowfield, whose lanes share the vectors
+# of its lane cache (a lane's bits must not depend on the lanes beside it).
+foreach(mc plate_2d_mc mesh_6dof_mc)
+  icetraj_smoke_test(${mc}_threads1 ${mc} ARGS "--threads 1 --batch-size 16" FIXTURE ${mc}_threads)
+  icetraj_smoke_test(${mc}_threads2 ${mc} ARGS "--threads 2 --batch-size 16" FIXTURE ${mc}_threads)
+  icetraj_smoke_test(${mc}_batch64 ${mc} ARGS "--threads 2 --batch-size 64" FIXTURE ${mc}_batch_size)
+  icetraj_smoke_test(${mc}_batch1024 ${mc} ARGS "--threads 2 --batch-size 1024" FIXTURE ${mc}_batch_size)
+  foreach(pair "threads;threads1;threads2" "batch_size;batch64;batch1024")
+    list(GET pair 0 what)
+    list(GET pair 1 a)
+    list(GET pair 2 b)
+    foreach(file samples footprint)
+      set(t determinism_${what}_${file}_csv)
+      if(NOT mc STREQUAL plate_2d_mc)
+        set(t determinism_${mc}_${what}_${file}_csv)
+      endif()
+      add_test(NAME ${t} COMMAND ${CMAKE_COMMAND} -E compare_files ${ICETRAJ_SMOKE_OUT}/${mc}_${a}/${file}.csv
+                                 ${ICETRAJ_SMOKE_OUT}/${mc}_${b}/${file}.csv)
+      set_tests_properties(${t} PROPERTIES LABELS "smoke;determinism" FIXTURES_REQUIRED ${mc}_${what})
+    endforeach()
   endforeach()
 endforeach()
 

@@ -158,13 +158,6 @@ struct CachedMap4 {
   }
   /// The coefficient of monomial j (0..6 after the constant) in coordinate i.
   V4 A(int j, int i) const { return load4(block + kPack * (lane_cache::kMap + 3 * j + i)); }
-  /// x(xi) - X0 alone (a chord step's residual).
-  void evalX(const V4* xi, V4* x) const {
-    const V4 t = xi[2], a = xi[0] - c * t, b = xi[1] - c * t;
-    const V4 ab = a * b, g = ab / (1 - k * t), at = a * t, bt = b * t;
-    for (int i = 0; i < 3; ++i)
-      x[i] = ((A(0, i) * a + A(1, i) * b) + (A(2, i) * t + A(3, i) * g)) + ((A(4, i) * at + A(5, i) * bt) + A(6, i) * (ab * t));
-  }
   /// x(xi) - X0 and the Jacobian J[i][j] = dx_i / dxi_j.
   void eval(const V4* xi, V4* x, V4 (*J)[3]) const {
     const V4 t = xi[2], a = xi[0] - c * t, b = xi[1] - c * t;
@@ -227,58 +220,42 @@ inline B4 invert3(const V4 (*J)[3], V4 (*Jinv)[3]) {
 /**
  * Newton's inverse map for the cached maps of four lanes, from per-lane starts, with newtonPacked's
  * stopping rules (residual below 1e-14 of the cell size, or a step below kNewtonTol; singular
- * Jacobian, a first step beyond kFarStep or |xi| beyond 1e3 fail), and one saving: after a full
- * step shorter than 1e-3 (the quadratic regime) the next step reuses that step's inverse Jacobian
- * (a chord step: no Jacobian, no inverse). A chord step s taken at distance d from where the
- * Jacobian was evaluated leaves an error ~ K d s (K the map's curvature over its Jacobian, O(1) in
- * a reasonable cell), so it ends the iteration only when s < kNewtonTol and d s <= 1e-14, the
- * error a full step below kNewtonTol leaves (K kNewtonTol^2); otherwise the next step is full
- * again. From a predicted start (a few % of a cell from the last answer) a lane then stops after a
- * full step and a chord step, where full Newton took two full steps.
- * Only the given lanes iterate. Returns the lanes that converged (a lane mask); X is the last
- * iterate, Jinv the inverse Jacobian of the last full step (for the next query's predictor).
+ * Jacobian, a first step beyond kFarStep or |xi| beyond 1e3 fail). Only the given lanes iterate,
+ * and a lane that stopped keeps its xi and Jinv while the others go on, so that its bits never
+ * depend on the lanes beside it. Returns the lanes that converged (a lane mask); X is the last
+ * iterate, Jinv the inverse Jacobian of the lane's last step (for the next query's predictor).
  */
 [[gnu::always_inline]] inline B4 newtonCached(const CachedMap4& M, const V4* P, const V4* start, B4 lanes, V4* X,
                                               V4 (*Jinv)[3]) {
   constexpr double kRunning = 0, kConverged = 1, kFailed = 2;
   for (int a = 0; a < 3; ++a) X[a] = start[a];
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) Jinv[a][b] = V4{};
   V4 state = lanes ? splat4(kRunning) : splat4(kFailed);  // the other lanes do not hold the loop
-  B4 regular{};
-  V4 moved{};  // distance from where Jinv was evaluated
   const V4 res_tol = 1e-14 * M.size;
-  bool full = true;
   for (int it = 1; it <= elements::kNewtonMaxIter; ++it) {
-    V4 x[3];
-    if (full) {
-      V4 J[3][3];
-      M.eval(X, x, J);
-      regular = invert3(J, Jinv);
-      moved = V4{};
-    } else {
-      M.evalX(X, x);
-    }
+    V4 x[3], J[3][3], Jnew[3][3];
+    M.eval(X, x, J);
+    const B4 regular = invert3(J, Jnew);
+    const B4 run = state == kRunning;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) Jinv[a][b] = run ? Jnew[a][b] : Jinv[a][b];
     const V4 r[3] = {P[0] - x[0], P[1] - x[1], P[2] - x[2]};
     V4 dxi[3];
-    for (int a = 0; a < 3; ++a) dxi[a] = (Jinv[a][0] * r[0] + Jinv[a][1] * r[1]) + Jinv[a][2] * r[2];
+    for (int a = 0; a < 3; ++a) dxi[a] = (Jnew[a][0] * r[0] + Jnew[a][1] * r[1]) + Jnew[a][2] * r[2];
     const V4 res = maxAbs3(r);
     const V4 step = maxAbs3(dxi);
-    const B4 run = state == kRunning;
     const B4 small_res = res <= res_tol;
     const B4 update = run & ~small_res & regular;
     for (int a = 0; a < 3; ++a) X[a] = update ? X[a] + dxi[a] : X[a];
     const V4 sum = abs4(X[0]) + abs4(X[1]) + abs4(X[2]);
-    const B4 small_step = full ? step < elements::kNewtonTol : (step < elements::kNewtonTol) & (step * moved <= 1e-14);
-    const V4 after_step = small_step                    ? splat4(kConverged)
+    const V4 after_step = step < elements::kNewtonTol   ? splat4(kConverged)
                           : it == 1 && step > kFarStep  ? splat4(kFailed)
                           : sum < 1e3                   ? splat4(kRunning)
                                                         : splat4(kFailed);
     const V4 next = small_res ? splat4(kConverged) : regular ? after_step : splat4(kFailed);
     state = run ? next : state;
-    const B4 running = state == kRunning;
-    if (!any4(running)) break;
-    // a chord step next only after a full step that was short for every lane still running
-    full = !full || any4(running & (step >= 1e-3));
-    moved += step;
+    if (!any4(state == kRunning)) break;
   }
   return state == kConverged;
 }

@@ -86,11 +86,8 @@ TEST(LaneCache, TheMonomialFormIsEachTypesMapAndShapeFunctions) {
       jacobian(t, X, xi, J);
       V4 x4[3], J4[3][3];
       M.eval(X4, x4, J4);
-      V4 xo[3];
-      M.evalX(X4, xo);
       for (int a = 0; a < 3; ++a) {
         EXPECT_NEAR(x4[a][0] + M.X0[a][0], x[a], 1e-12) << "kind " << kind;
-        EXPECT_NEAR(xo[a][0], x4[a][0], 1e-13) << "kind " << kind;  // the chord step's residual: the same map
         for (int b = 0; b < 3; ++b) EXPECT_NEAR(J4[a][b][0], J[a][b], 1e-12) << "kind " << kind << " J" << a << b;
       }
       // the inside test
@@ -254,6 +251,46 @@ TEST(LaneCache, SamplingWithTheCacheGivesWhatSamplingWithoutItGives) {
   }
 }
 
+// A lane's answers do not depend on the lanes that share its vector (which a campaign's thread
+// scheduling decides): the same paths sampled alone and interleaved with other lanes give the
+// same bits, step after step (Newton's iteration and the predictor kept for the next query are
+// each lane's own).
+TEST(LaneCache, ALanesAnswersDoNotDependOnTheLanesBesideIt) {
+  const auto mesh = mixedMesh(BlockMix::Mixed, 0.15, false);
+  const MeshFlowField field(mesh);
+  constexpr std::size_t kN = 64;
+  Lanes alone(kN, field.laneCacheColumns()), mixed(2 * kN, field.laneCacheColumns());
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> U(0.05, 0.95), D(-1, 1);
+  std::vector<double> d(3 * 2 * kN);
+  for (std::size_t i = 0; i < 2 * kN; ++i) {
+    mixed.x[i] = U(rng), mixed.y[i] = U(rng), mixed.z[i] = U(rng);
+    const double step = (i % 5 == 0 ? 0.3 : i % 2 ? 0.002 : 0.05) / 6;  // of a cell: 30%, 5%, 0.2%
+    for (int a = 0; a < 3; ++a) d[3 * i + a] = step * D(rng);
+  }
+  // lane k alone is lane 2k + 1 of the mixed set
+  for (std::size_t k = 0; k < kN; ++k)
+    alone.x[k] = mixed.x[2 * k + 1], alone.y[k] = mixed.y[2 * k + 1], alone.z[k] = mixed.z[2 * k + 1];
+  for (int step = 0; step < 60; ++step) {
+    alone.sample(field, true);
+    mixed.sample(field, true);
+    for (std::size_t k = 0; k < kN; ++k) {
+      const std::size_t i = 2 * k + 1;
+      SCOPED_TRACE(testing::Message() << "step " << step << " lane " << k);
+      ASSERT_EQ(alone.flag[k], mixed.flag[i]);
+      ASSERT_EQ(alone.u[k], mixed.u[i]);
+      ASSERT_EQ(alone.v[k], mixed.v[i]);
+      ASSERT_EQ(alone.w[k], mixed.w[i]);
+      for (int a = 0; a < 3; ++a) ASSERT_EQ(std::isnan(alone.xi[a * kN + k]) ? 0.0 : alone.xi[a * kN + k],
+                                            std::isnan(mixed.xi[a * 2 * kN + i]) ? 0.0 : mixed.xi[a * 2 * kN + i]);
+    }
+    for (std::size_t i = 0; i < 2 * kN; ++i) {
+      mixed.x[i] += d[3 * i], mixed.y[i] += d[3 * i + 1], mixed.z[i] += d[3 * i + 2];
+      if (i % 2) alone.x[i / 2] = mixed.x[i], alone.y[i / 2] = mixed.y[i], alone.z[i / 2] = mixed.z[i];
+    }
+  }
+}
+
 /// Two solutions on one 4^3 hexahedral grid: the same cells, velocities kA + kG x and
 /// (-5, 1, 2) + kG x.
 struct TwoFields {
@@ -360,6 +397,56 @@ TEST(LaneCache, ABatchSteppedInAnotherFieldDoesNotReadTheFirstOnesCache) {
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(got.velocity[a], want.velocity[a], 1e-12) << a;
   // and the two fields differ enough for the check to tell them apart
   EXPECT_GT(std::fabs(f1.velocityAt({0.5, 0.5, 0.5})[0] - f2.velocityAt({0.5, 0.5, 0.5})[0]), 10);
+}
+
+// A lane a driver moves (ParticleBatch::moveLane, to keep the active lanes in front) takes its
+// cache entry along: its trajectory is the same bits as in a batch where it never moved, even when
+// the lane it moves into had cached the same cell for another fragment.
+TEST(LaneCache, AMovedLaneKeepsItsCacheEntry) {
+  // a velocity that is not linear in x (a linear one is reproduced whatever the Newton start)
+  BlockSpec s;
+  s.nx = s.ny = s.nz = 6;
+  s.jitter = 0.15;
+  RawMesh raw = blockMesh(s);
+  addLinearField(raw, "U", 3, kA, kG, false);
+  std::vector<double>& u = raw.point_data["U"].values;
+  for (std::size_t n = 0; n < u.size(); ++n) u[n] *= 1 + 0.3 * std::sin(7.0 * double(n));
+  const MeshFlowField field(buildMesh(raw, MeshOptions{}));
+  ik::IntegratorConfig cfg;
+  cfg.model = ik::Model::Dof3;
+  cfg.dt = 1e-4;
+  cfg.t_max = 1;
+  const ik::Integrator integ(cfg, field);
+  ik::FragmentParams p;
+  p.mass = 0.01;
+  p.area = 0.01;
+  p.chord = 0.1;
+  constexpr std::size_t kN = 64;
+  ik::ParticleBatch moved(ik::Model::Dof3, 2 * kN), still(ik::Model::Dof3, kN);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> U(0.2, 0.8), V(-30, 30);
+  for (std::size_t k = 0; k < kN; ++k) {
+    ik::FragmentState mover, other;
+    mover.position = other.position = {U(rng), U(rng), U(rng)};
+    other.velocity = {V(rng), V(rng), V(rng)};  // the same first cell, another path in it
+    moved.set(k, other, p);
+    moved.set(kN + k, mover, p);
+    still.set(k, mover, p);
+  }
+  for (int step = 0; step < 10; ++step) integ.step(moved), integ.step(still);
+  for (std::size_t k = 0; k < kN; ++k) {
+    moved.finish(k, ik::Status::Timeout);
+    moved.moveLane(kN + k, k);
+    moved.finish(kN + k, ik::Status::Timeout);
+  }
+  for (int step = 0; step < 100; ++step) integ.step(moved), integ.step(still);
+  for (std::size_t k = 0; k < kN; ++k) {
+    const ik::FragmentState got = moved.get(k), want = still.get(k);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(got.position[a], want.position[a]) << k << " " << a;
+      EXPECT_EQ(got.velocity[a], want.velocity[a]) << k << " " << a;
+    }
+  }
 }
 
 }  // namespace
