@@ -187,6 +187,15 @@ class ByteStream {
     return true;
   }
   std::size_t position() const { return pos_; }
+  /// Raw data only: the next n bytes where they lie, skipped; null for base64 data (decoded as it
+  /// is read) or when the data ends first.
+  const char* take(std::size_t n) {
+    if (base64_ || pos_ + n > end_) return nullptr;
+    const char* p = d_.data() + pos_;
+    pos_ += n;
+    return p;
+  }
+  bool base64() const { return base64_; }
 
  private:
   static int value(char c) {
@@ -460,24 +469,46 @@ std::string VtuReader::bytesOf(const ArrayRef& a, const std::string& what, std::
     t_.failByteAt(begin, msg);
   }
   out.resize(std::size_t(total));
-  std::string cbuf;
-  std::size_t done = 0;
-  for (std::uint64_t b = 0; b < blocks; ++b) {
-    if (csize[b] > t_.size()) truncated(csize[b]);
-    cbuf.resize(std::size_t(csize[b]));
-    if (!s.read(cbuf.data(), cbuf.size())) truncated(csize[b]);
-    const std::uint64_t want = (b + 1 == blocks && last != 0) ? last : block_size;
-    uLongf got = uLongf(want);
-    const int rc = uncompress(reinterpret_cast<Bytef*>(out.data() + done), &got, reinterpret_cast<const Bytef*>(cbuf.data()),
-                              uLong(cbuf.size()));
-    if (rc != Z_OK || got != want) {
-      const std::string msg = what + ": zlib block " + std::to_string(b) + " of " + std::to_string(blocks) +
-                              " does not decompress to " + std::to_string(want) + " bytes (corrupt data)";
-      if (inline_binary) t_.failAt(a.tag_at, msg);
-      t_.failByteAt(begin, msg);
+  auto corrupt = [&](std::uint64_t b, std::uint64_t want) {
+    const std::string msg = what + ": zlib block " + std::to_string(b) + " of " + std::to_string(blocks) +
+                            " does not decompress to " + std::to_string(want) + " bytes (corrupt data)";
+    if (inline_binary) t_.failAt(a.tag_at, msg);
+    t_.failByteAt(begin, msg);
+  };
+  auto wantOf = [&](std::uint64_t b) { return (b + 1 == blocks && last != 0) ? last : block_size; };
+  // Each block's compressed bytes: where they lie in the file (raw data, what large files use),
+  // or decoded from base64 into one buffer. Then the blocks are inflated on all threads (each is a
+  // zlib stream of its own). The blocks before a truncated one are inflated first, and the lowest
+  // corrupt one is the error, as when the blocks were read and inflated one after another.
+  std::vector<const char*> cdata(blocks);
+  std::string decoded;
+  std::uint64_t whole = 0;  // blocks present in full
+  if (s.base64()) {
+    std::uint64_t claimed = 0, n = 0;  // (base64 decodes to less than the file: more is truncated)
+    while (n < blocks && csize[n] <= t_.size() - claimed) claimed += csize[n++];
+    decoded.resize(std::size_t(claimed));
+    for (std::size_t at_block = 0; whole < n; at_block += std::size_t(csize[whole++])) {
+      if (!s.read(decoded.data() + at_block, std::size_t(csize[whole]))) break;
+      cdata[whole] = decoded.data() + at_block;
     }
-    done += std::size_t(want);
+  } else {
+    for (; whole < blocks; ++whole) {
+      if (csize[whole] > t_.size()) break;
+      cdata[whole] = s.take(std::size_t(csize[whole]));
+      if (!cdata[whole]) break;
+    }
   }
+  std::int64_t bad = std::int64_t(whole);
+#pragma omp parallel for schedule(dynamic, 1) reduction(min : bad)
+  for (std::int64_t bi = 0; bi < std::int64_t(whole); ++bi) {
+    const std::uint64_t b = std::uint64_t(bi), want = wantOf(b);
+    uLongf got = uLongf(want);
+    const int rc = uncompress(reinterpret_cast<Bytef*>(out.data() + b * block_size), &got,
+                              reinterpret_cast<const Bytef*>(cdata[b]), uLong(csize[b]));
+    if (rc != Z_OK || got != want) bad = std::min(bad, bi);
+  }
+  if (bad < std::int64_t(whole)) corrupt(std::uint64_t(bad), wantOf(std::uint64_t(bad)));
+  if (whole < blocks) truncated(csize[whole]);
 #endif
   return out;
 }
@@ -496,6 +527,30 @@ T valueAt(const char* p, std::string_view type, bool big) {
   if (type == "Int8" || type == "Char") return T(static_cast<signed char>(*p));
   return T(static_cast<unsigned char>(*p));
 }
+
+/// valueAt() for n consecutive values of one type, the type decided once, not per value.
+template <class T>
+void valuesAt(const char* p, std::size_t n, std::string_view type, bool big, T* out) {
+  using detail::loadOrdered;
+  auto all = [&](auto scalar) {
+    using S = decltype(scalar);
+    for (std::size_t i = 0; i < n; ++i) out[i] = T(loadOrdered<S>(p + i * sizeof(S), big));
+  };
+  if (type == "Float64") return all(double{});
+  if (type == "Float32") return all(float{});
+  if (type == "Int64") return all(std::int64_t{});
+  if (type == "UInt64") return all(std::uint64_t{});
+  if (type == "Int32") return all(std::int32_t{});
+  if (type == "UInt32") return all(std::uint32_t{});
+  if (type == "Int16") return all(std::int16_t{});
+  if (type == "UInt16") return all(std::uint16_t{});
+  if (type == "Int8" || type == "Char") {
+    for (std::size_t i = 0; i < n; ++i) out[i] = T(static_cast<signed char>(p[i]));
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i) out[i] = T(static_cast<unsigned char>(p[i]));
+}
+
 
 template <class T, class Parse>
 std::vector<T> VtuReader::asciiValues(const ArrayRef& a, const std::string& what, Parse&& parse) {
@@ -526,7 +581,7 @@ std::vector<double> VtuReader::reals(const ArrayRef& a, std::size_t expected, co
     if (bytes.size() % std::size_t(sz) != 0)
       failArray(a, what + ": " + std::to_string(bytes.size()) + " bytes is not a whole number of " + a.type + " values");
     v.resize(bytes.size() / std::size_t(sz));
-    for (std::size_t i = 0; i < v.size(); ++i) v[i] = valueAt<double>(bytes.data() + i * std::size_t(sz), a.type, big_);
+    valuesAt<double>(bytes.data(), v.size(), a.type, big_, v.data());
   }
   if (v.size() != expected)
     failArray(a, what + ": expected " + std::to_string(expected) + " values, got " + std::to_string(v.size()));
@@ -569,7 +624,7 @@ std::vector<std::int64_t> VtuReader::ints(const ArrayRef& a, std::int64_t expect
         v[i] = std::int64_t(d);
       }
     } else {
-      for (std::size_t i = 0; i < v.size(); ++i) v[i] = valueAt<std::int64_t>(bytes.data() + i * std::size_t(sz), a.type, big_);
+      valuesAt<std::int64_t>(bytes.data(), v.size(), a.type, big_, v.data());
     }
   }
   if (expected >= 0 && std::int64_t(v.size()) != expected)

@@ -4,10 +4,13 @@
 #include "io/mesh_readers.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -18,7 +21,9 @@
 #include <vector>
 
 #include "io/readers/cgns_writer.hpp"
+#include "io/write_vtu.hpp"
 #include "kernel/error.hpp"
+#include "mesh/block_mesh.hpp"
 
 namespace icetraj::io {
 namespace {
@@ -748,6 +753,51 @@ TEST(BrokenVtk, Xml) {
     const std::string p = t.write("poly.vtu", replaced(ascii, "UnstructuredGrid", "PolyData"));
     EXPECT_CONTAINS(inputErrorOf([&] { readVtu(p); }), p + ":1: expected VTKFile type=\"UnstructuredGrid\", got \"PolyData\"");
   }
+}
+
+// A large raw-appended zlib array: its blocks are inflated on all threads, and of two corrupt
+// blocks the lower one is reported, on any number of threads; the intact file reads back exactly.
+TEST(BrokenVtu, CorruptBlocksOfAManyBlockArray) {
+  mesh::BlockSpec spec;
+  spec.nx = spec.ny = spec.nz = 55;  // over 175,000 nodes: the points are 4.2 MB or more, 1 MiB blocks
+  spec.jitter = 0.1;
+  const RawMesh m = mesh::blockMesh(spec);
+  TempDir t;
+  const std::string good = t.path("many_blocks.vtu");
+  writeVtu(good, m);
+  const RawMesh back = readVtu(good);
+  ASSERT_EQ(back.points, m.points);
+  std::string z = readText(good);
+  // the Points array's zlib header: blocks, block size, last block size, then each block's size
+  const std::size_t attr = z.find("offset=\"", z.find("Name=\"Points\""));
+  const std::size_t data = z.find('_', z.find("<AppendedData")) + 1;
+  const std::size_t head = data + std::stoull(z.substr(attr + 8));
+  auto u64 = [&](std::size_t at) {
+    std::uint64_t v;
+    std::memcpy(&v, z.data() + at, 8);
+    return v;
+  };
+  const std::uint64_t blocks = u64(head);
+  ASSERT_GE(blocks, 4u);
+  std::vector<std::size_t> start{head + 8 * (3 + blocks)};
+  for (std::uint64_t b = 0; b < blocks; ++b) start.push_back(start.back() + u64(head + 8 * (3 + b)));
+  for (int b : {3, 1})
+    for (std::size_t i = start[std::size_t(b)] + 100; i < start[std::size_t(b)] + 160; ++i) z[i] = char(z[i] ^ 0x5a);
+  const std::string bad = t.write("two_bad_blocks.vtu", z);
+  std::string e[2];
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    e[threads - 1] = inputErrorOf([&] { readVtu(bad); });
+  }
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_CONTAINS(e[0], "Points: zlib block 1 of " + std::to_string(blocks) +
+                           " does not decompress to 1048576 bytes (corrupt data)");
+  EXPECT_EQ(e[0], e[1]);
+  // Also cut inside the last block: the corrupt block before the cut is still the error, as when
+  // the blocks were read and inflated one after another.
+  const std::string cut = t.write("bad_and_cut.vtu", z.substr(0, start[std::size_t(blocks) - 1] + 10));
+  EXPECT_CONTAINS(inputErrorOf([&] { readVtu(cut); }), "Points: zlib block 1 of " + std::to_string(blocks) +
+                                                           " does not decompress");
 }
 
 TEST(BrokenGmsh, Ascii) {
