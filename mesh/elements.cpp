@@ -21,20 +21,6 @@ constexpr double kWedgeCentre[3] = {1.0 / 3, 1.0 / 3, 0.5};
 constexpr double kPyramidCentre[3] = {0.5, 0.5, 0.25};
 constexpr double kLineCentre[3] = {0.5, 0, 0};
 
-template <class F>
-decltype(auto) dispatch(CellType t, F&& f) {
-  switch (t) {
-    case CellType::Triangle: return f(Element<CellType::Triangle>{});
-    case CellType::Quad: return f(Element<CellType::Quad>{});
-    case CellType::Tetra: return f(Element<CellType::Tetra>{});
-    case CellType::Hexahedron: return f(Element<CellType::Hexahedron>{});
-    case CellType::Wedge: return f(Element<CellType::Wedge>{});
-    case CellType::Pyramid: return f(Element<CellType::Pyramid>{});
-    case CellType::Line: break;
-  }
-  return f(Element<CellType::Triangle>{});  // lines are faces only; never evaluated as cells
-}
-
 }  // namespace
 
 const double (*referenceNodes(CellType t))[3] {
@@ -115,10 +101,8 @@ void jacobian(CellType t, const double (*X)[3], const double* xi, double (*J)[3]
 }
 
 double jacobianDet(CellType t, const double (*X)[3], const double* xi) {
-  double J[3][3];
-  jacobian(t, X, xi, J);
-  return J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
-         J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+  if (t == CellType::Line) return 0;  // lines are faces only; never evaluated as cells
+  return dispatch(t, [&](auto e) { return jacobianDetOf<decltype(e)::kType>(X, xi); });
 }
 
 InverseResult inverseMap(CellType t, const double (*X)[3], const double* p) {

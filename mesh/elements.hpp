@@ -173,12 +173,13 @@ inline bool solve2(const double (*J)[3], const double* r, double* d) {
 
 }  // namespace detail
 
-/// Compile-time element: kNodes, kDim, shapeDeriv(), shape(), violation().
+/// Compile-time element: kType, kNodes, kDim, shapeDeriv(), shape(), violation().
 template <CellType T>
 struct Element;
 
 template <>
 struct Element<CellType::Triangle> {
+  static constexpr CellType kType = CellType::Triangle;
   static constexpr int kNodes = 3, kDim = 2;
   static void shape(const double* x, double* N) {
     N[0] = 1 - x[0] - x[1];
@@ -204,6 +205,7 @@ struct Element<CellType::Triangle> {
 
 template <>
 struct Element<CellType::Quad> {
+  static constexpr CellType kType = CellType::Quad;
   static constexpr int kNodes = 4, kDim = 2;
   static void shape(const double* x, double* N) {
     const double r = x[0], s = x[1], rm = 1 - r, sm = 1 - s;
@@ -234,6 +236,7 @@ struct Element<CellType::Quad> {
 
 template <>
 struct Element<CellType::Tetra> {
+  static constexpr CellType kType = CellType::Tetra;
   static constexpr int kNodes = 4, kDim = 3;
   static void shape(const double* x, double* N) {
     N[0] = 1 - x[0] - x[1] - x[2];
@@ -262,6 +265,7 @@ struct Element<CellType::Tetra> {
 
 template <>
 struct Element<CellType::Hexahedron> {
+  static constexpr CellType kType = CellType::Hexahedron;
   static constexpr int kNodes = 8, kDim = 3;
   static void shape(const double* x, double* N) {
     const double r = x[0], s = x[1], t = x[2], rm = 1 - r, sm = 1 - s, tm = 1 - t;
@@ -295,6 +299,7 @@ struct Element<CellType::Hexahedron> {
 
 template <>
 struct Element<CellType::Wedge> {
+  static constexpr CellType kType = CellType::Wedge;
   static constexpr int kNodes = 6, kDim = 3;
   static void shape(const double* x, double* N) {
     const double r = x[0], s = x[1], t = x[2], l = 1 - r - s, tm = 1 - t;
@@ -323,6 +328,7 @@ struct Element<CellType::Wedge> {
 
 template <>
 struct Element<CellType::Pyramid> {
+  static constexpr CellType kType = CellType::Pyramid;
   static constexpr int kNodes = 5, kDim = 3;
   // q is kept away from 0 so that iterates beyond the apex stay finite (they are outside anyway).
   static double safeQ(double q) { return std::fabs(q) < 1e-12 ? (q < 0 ? -1e-12 : 1e-12) : q; }
@@ -357,6 +363,38 @@ struct Element<CellType::Pyramid> {
     return v;
   }
 };
+
+/// f(Element<t>{}) for a cell type known only at run time: one switch, then compile-time code
+/// (lines, which are faces only and never evaluated as cells, get the triangle's).
+template <class F>
+decltype(auto) dispatch(CellType t, F&& f) {
+  switch (t) {
+    case CellType::Triangle: return f(Element<CellType::Triangle>{});
+    case CellType::Quad: return f(Element<CellType::Quad>{});
+    case CellType::Tetra: return f(Element<CellType::Tetra>{});
+    case CellType::Hexahedron: return f(Element<CellType::Hexahedron>{});
+    case CellType::Wedge: return f(Element<CellType::Wedge>{});
+    case CellType::Pyramid: return f(Element<CellType::Pyramid>{});
+    case CellType::Line: break;
+  }
+  return f(Element<CellType::Triangle>{});
+}
+
+/// det J at xi for a cell of type T (what jacobianDet() computes, inlined for a loop over cells of
+/// one type).
+template <CellType T>
+inline double jacobianDetOf(const double (*X)[3], const double* xi) {
+  using E = Element<T>;
+  double N[kMaxNodes], dN[kMaxNodes][3];
+  E::shapeDeriv(xi, N, dN);
+  double J[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  for (int k = 0; k < E::kNodes; ++k)
+    for (int a = 0; a < E::kDim; ++a)
+      for (int b = 0; b < E::kDim; ++b) J[a][b] += X[k][a] * dN[k][b];
+  if constexpr (E::kDim == 2) J[2][2] = 1;
+  return J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) - J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
+         J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+}
 
 namespace detail {
 

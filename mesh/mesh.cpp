@@ -1,10 +1,14 @@
 #include "mesh/mesh.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <parallel/algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <sstream>
 
@@ -12,6 +16,18 @@
 #include "mesh/elements.hpp"
 
 namespace icetraj::mesh {
+
+void detail::adviseHugePages(void* p, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  static const bool off = [] {
+    const char* e = std::getenv("ICETRAJ_HUGEPAGES");
+    return e && e[0] == '0';
+  }();
+  if (!off) madvise(p, bytes, MADV_HUGEPAGE);  // (a refusal leaves 4 KiB pages: nothing to report)
+#else
+  (void)p, (void)bytes;
+#endif
+}
 
 namespace {
 
@@ -54,6 +70,25 @@ std::string join(const std::vector<std::string>& v) {
   std::string s;
   for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
   return s.empty() ? "none" : s;
+}
+
+/// det J at a cell's nodes, then at its centre (nodeCount + 1 values): the validity check.
+template <CellType T>
+void cornerAndCentreDetsOf(const double (*X)[3], double* det) {
+  constexpr int k = elements::Element<T>::kNodes;
+  const double(*ref)[3] = elements::referenceNodes(T);
+  if constexpr (T == CellType::Tetra || T == CellType::Triangle) {
+    // a simplex's Jacobian is constant: one evaluation is every point's, bit for bit
+    det[0] = elements::jacobianDetOf<T>(X, ref[0]);
+    for (int i = 1; i <= k; ++i) det[i] = det[0];
+  } else {
+    for (int i = 0; i < k; ++i) det[i] = elements::jacobianDetOf<T>(X, ref[i]);
+    det[k] = elements::jacobianDetOf<T>(X, elements::referenceCentre(T));
+  }
+}
+void cornerAndCentreDets(CellType t, const double (*X)[3], double* det) {
+  if (t == CellType::Line) return;  // (refused before the check)
+  elements::dispatch(t, [&](auto e) { cornerAndCentreDetsOf<decltype(e)::kType>(X, det); });
 }
 
 /// Cell volume (area in 2D) by Gauss quadrature that is exact for each type's det J.
@@ -342,11 +377,11 @@ UnstructuredMesh buildMesh(const RawMesh& raw, const MeshOptions& opt) {
       const double diag2 =
           (hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]);
       const double eps = kZeroVolumeRel * (dim == 3 ? diag2 * std::sqrt(diag2) : diag2);
-      const double(*ref)[3] = elements::referenceNodes(t);
       int npos = 0, nneg = 0, nzero = 0, at_neg = -1, at_zero = -1;
+      double dets[elements::kMaxNodes + 1];
+      cornerAndCentreDets(t, X, dets);
       for (int i = 0; i <= k; ++i) {
-        const double* xi = i < k ? ref[i] : elements::referenceCentre(t);
-        const double det = elements::jacobianDet(t, X, xi);
+        const double det = dets[i];
         if (det > eps)
           ++npos;
         else if (det < -eps)
@@ -558,7 +593,8 @@ UnstructuredMesh buildMesh(const RawMesh& raw, const MeshOptions& opt) {
   // share cache lines with its neighbours'. Boundary sets below are mapped through node_new.
   std::vector<std::int32_t> node_new;  // old node id -> new (identity when not reordered)
   if (opt.reorder && nc > 1) {
-    std::vector<std::uint64_t> key(nc);
+    // (key, cell) pairs: sorting them is the stable sort by key, on all threads
+    std::vector<std::pair<std::uint64_t, std::int32_t>> order(nc);
     const double span[3] = {std::max(m.hi_[0] - m.lo_[0], 1e-300), std::max(m.hi_[1] - m.lo_[1], 1e-300),
                             std::max(m.hi_[2] - m.lo_[2], 1e-300)};
     auto spread = [](std::uint64_t v) {  // 21 bits -> every third bit
@@ -570,18 +606,17 @@ UnstructuredMesh buildMesh(const RawMesh& raw, const MeshOptions& opt) {
       v = (v | v << 2) & 0x1249249249249249ULL;
       return v;
     };
-    for (std::size_t c = 0; c < nc; ++c) {
-      const Vec3 g = m.cellCentroid(std::int32_t(c));
+#pragma omp parallel for schedule(static)
+    for (std::int64_t ci = 0; ci < std::int64_t(nc); ++ci) {
+      const Vec3 g = m.cellCentroid(std::int32_t(ci));
       std::uint64_t code = 0;
       for (int a = 0; a < dim; ++a) {
         const double u = std::clamp((g[a] - m.lo_[a]) / span[a], 0.0, 1.0);
         code |= spread(static_cast<std::uint64_t>(u * double(0x1fffff))) << a;
       }
-      key[c] = code;
+      order[std::size_t(ci)] = {code, std::int32_t(ci)};
     }
-    std::vector<std::int32_t> order(nc);
-    std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) { return key[a] < key[b]; });
+    __gnu_parallel::sort(order.begin(), order.end());
     std::vector<CellType> type(nc);
     std::vector<std::int32_t> off(nc + 1), conn(m.conn_.size());
     std::vector<std::int64_t> ids(nc);
@@ -589,7 +624,7 @@ UnstructuredMesh buildMesh(const RawMesh& raw, const MeshOptions& opt) {
     std::int32_t next = 0;
     off[0] = 0;
     for (std::size_t c = 0; c < nc; ++c) {
-      const std::int32_t o = order[c];
+      const std::int32_t o = order[c].second;
       type[c] = m.type_[o];
       ids[c] = raw.cell_ids.empty() ? std::int64_t(o) : raw.cell_ids[o];
       std::int32_t k = off[c];
@@ -617,54 +652,100 @@ UnstructuredMesh buildMesh(const RawMesh& raw, const MeshOptions& opt) {
 
   // ---- face adjacency ------------------------------------------------------------------------------
   m.nbr_.assign(nc * UnstructuredMesh::kFaceSlots, kUnusedSlot);
-  std::vector<FaceEntry> faces;
+  std::vector<FaceEntry> hull;  // the faces of one cell only, sorted by key
   {
-    std::size_t total = 0;
-    for (std::size_t c = 0; c < nc; ++c) total += std::size_t(elements::faces(m.type_[c]).count);
-    faces.reserve(total);
-    std::int32_t fn[4];
-    for (std::size_t c = 0; c < nc; ++c) {
-      const int fc = elements::faces(m.type_[c]).count;
-      for (int f = 0; f < fc; ++f) {
-        FaceEntry e;
-        const int k = m.faceNodes(std::int32_t(c), f, fn);
-        makeKey(fn, k, e.key);
-        e.cell = std::int32_t(c);
+    // Every cell's faces with their keys (sorted node ids), in cell order...
+    std::vector<std::size_t> first_face(nc + 1, 0);
+    for (std::size_t c = 0; c < nc; ++c) first_face[c + 1] = first_face[c] + std::size_t(elements::faces(m.type_[c]).count);
+    const std::size_t nf = first_face[nc];
+    if (nf >= std::size_t(std::numeric_limits<std::uint32_t>::max())) fail("more than 2^32 - 1 cell faces");
+    // (not zero-filled: every entry is written, each page first by the thread that fills it)
+    const std::unique_ptr<FaceEntry[]> face(new FaceEntry[nf]);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t ci = 0; ci < std::int64_t(nc); ++ci) {
+      const std::int32_t c = std::int32_t(ci);
+      std::int32_t fn[4];
+      for (int f = 0; f < elements::faces(m.type_[std::size_t(c)]).count; ++f) {
+        FaceEntry& e = face[first_face[std::size_t(c)] + std::size_t(f)];
+        makeKey(fn, m.faceNodes(c, f, fn), e.key);
+        e.cell = c;
         e.local = f;
-        faces.push_back(e);
       }
     }
-  }
-  // On all threads (libstdc++'s parallel mode: the sort was a fifth of loading a 1.4M-cell
-  // mesh); the cell and local face break ties, so the order and any message are the same whatever
-  // the thread count.
-  __gnu_parallel::sort(faces.begin(), faces.end(), [](const FaceEntry& a, const FaceEntry& b) {
-    if (keyLess(a, b)) return true;
-    if (keyLess(b, a)) return false;
-    return a.cell != b.cell ? a.cell < b.cell : a.local < b.local;
-  });
-  std::vector<FaceEntry> hull;
-  for (std::size_t i = 0; i < faces.size();) {
-    std::size_t j = i + 1;
-    while (j < faces.size() && keyEqual(faces[i], faces[j])) ++j;
-    if (j - i == 1) {
-      hull.push_back(faces[i]);
-    } else if (j - i == 2) {
-      m.nbr_[std::size_t(faces[i].cell) * UnstructuredMesh::kFaceSlots + faces[i].local] = faces[i + 1].cell;
-      m.nbr_[std::size_t(faces[i + 1].cell) * UnstructuredMesh::kFaceSlots + faces[i + 1].local] = faces[i].cell;
-    } else {
+    // ... bucketed by their smallest node (a counting sort: equal faces share a bucket, of about
+    // twenty faces), each bucket then sorted by (key, cell, local face) and matched on all
+    // threads. (One sort of all the faces was 40% of loading a 1.4M-cell mesh.) Which cells
+    // share a face, the hull and any message do not depend on the thread count.
+    std::vector<std::size_t> bucket(nn + 1, 0);
+    for (std::size_t i = 0; i < nf; ++i) ++bucket[std::size_t(face[i].key[0]) + 1];
+    for (std::size_t n = 0; n < nn; ++n) bucket[n + 1] += bucket[n];
+    const std::unique_ptr<std::uint32_t[]> in_bucket(new std::uint32_t[nf]);
+    {
+      std::vector<std::size_t> fill(bucket.begin(), bucket.end() - 1);
+      for (std::size_t i = 0; i < nf; ++i) in_bucket[fill[std::size_t(face[i].key[0])]++] = std::uint32_t(i);
+    }
+    const auto faceLess = [](const FaceEntry& x, const FaceEntry& y) {
+      if (keyLess(x, y)) return true;
+      if (keyLess(y, x)) return false;
+      return x.cell != y.cell ? x.cell < y.cell : x.local < y.local;
+    };
+    std::vector<FaceEntry> shared_too_often;  // the first (lowest-key) face of more than two cells, and its cells
+#pragma omp parallel
+    {
+      std::vector<FaceEntry> local_hull, local_bad, group;
+#pragma omp for schedule(dynamic, 1024) nowait
+      for (std::int64_t ni = 0; ni < std::int64_t(nn); ++ni) {
+        const std::size_t b0 = bucket[std::size_t(ni)], b1 = bucket[std::size_t(ni) + 1];
+        if (b0 == b1) continue;
+        group.clear();
+        for (std::size_t k = b0; k < b1; ++k) group.push_back(face[in_bucket[k]]);
+        std::sort(group.begin(), group.end(), faceLess);
+        for (std::size_t i = 0; i < group.size();) {
+          std::size_t j = i + 1;
+          while (j < group.size() && keyEqual(group[i], group[j])) ++j;
+          if (j - i == 1) {
+            local_hull.push_back(group[i]);
+          } else if (j - i == 2) {
+            m.nbr_[std::size_t(group[i].cell) * UnstructuredMesh::kFaceSlots + group[i].local] = group[i + 1].cell;
+            m.nbr_[std::size_t(group[i + 1].cell) * UnstructuredMesh::kFaceSlots + group[i + 1].local] = group[i].cell;
+          } else if (local_bad.empty() || keyLess(group[i], local_bad.front())) {
+            local_bad.assign(group.begin() + std::ptrdiff_t(i), group.begin() + std::ptrdiff_t(j));
+          }
+          i = j;
+        }
+      }
+#pragma omp critical(icetraj_mesh_faces)
+      {
+        hull.insert(hull.end(), local_hull.begin(), local_hull.end());
+        if (!local_bad.empty() && (shared_too_often.empty() || keyLess(local_bad.front(), shared_too_often.front())))
+          shared_too_often.swap(local_bad);
+      }
+    }
+    if (!shared_too_often.empty()) {
+      // named as in the file (both were renumbered above): the cells by their file ids, the
+      // nodes by their indices there, each in increasing order
+      const std::vector<FaceEntry>& g = shared_too_often;
+      std::vector<std::pair<std::int64_t, CellType>> named;
+      for (const FaceEntry& e : g) named.push_back({m.fileCellId(e.cell), m.type_[std::size_t(e.cell)]});
+      std::sort(named.begin(), named.end());
       std::string cells;
-      for (std::size_t k = i; k < j; ++k) cells += (k > i ? ", " : "") + cellName(std::size_t(faces[k].cell));
+      for (std::size_t k = 0; k < named.size(); ++k)
+        cells += (k > 0 ? ", " : "") + std::string("cell ") + std::to_string(named[k].first) + " (" +
+                 toString(named[k].second) + ")";
+      std::vector<std::int32_t> file_node(nn);
+      for (std::size_t n = 0; n < nn; ++n) file_node[node_new.empty() ? n : std::size_t(node_new[n])] = std::int32_t(n);
+      std::vector<std::int32_t> face_nodes;
+      for (int k = 0; k < 4 && g[0].key[k] != std::numeric_limits<std::int32_t>::max(); ++k)
+        face_nodes.push_back(file_node[std::size_t(g[0].key[k])]);
+      std::sort(face_nodes.begin(), face_nodes.end());
       std::string nodes;
-      for (int k = 0; k < 4 && faces[i].key[k] != std::numeric_limits<std::int32_t>::max(); ++k)
-        nodes += (k ? " " : "") + std::to_string(faces[i].key[k]);
-      fail("the face with nodes " + nodes + " is shared by " + std::to_string(j - i) + " cells (" + cells +
+      for (std::size_t k = 0; k < face_nodes.size(); ++k) nodes += (k ? " " : "") + std::to_string(face_nodes[k]);
+      fail("the face with nodes " + nodes + " is shared by " + std::to_string(g.size()) + " cells (" + cells +
            "): the mesh is not a manifold");
     }
-    i = j;
+    // (hull faces have distinct keys: sorted by key, whatever order the threads appended them in)
+    std::sort(hull.begin(), hull.end(), [](const FaceEntry& x, const FaceEntry& y) { return keyLess(x, y); });
   }
-  faces.clear();
-  faces.shrink_to_fit();
 
   // ---- boundary names ------------------------------------------------------------------------------
   std::vector<std::int32_t> hull_tag(hull.size(), -1);

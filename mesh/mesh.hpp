@@ -17,16 +17,40 @@ namespace icetraj::mesh {
 
 using kernel::Vec3;
 
-/// std::allocator with cache-line alignment (the node records below are one line each).
+namespace detail {
+/// Asks the kernel to back [p, p + bytes) with transparent huge pages (madvise MADV_HUGEPAGE),
+/// unless the environment says ICETRAJ_HUGEPAGES=0. A no-op where THP is off or unsupported.
+void adviseHugePages(void* p, std::size_t bytes);
+}  // namespace detail
+
+/// std::allocator with cache-line alignment (the node records below are one line each). Arrays of
+/// 4 MiB or more are aligned to 2 MiB and advised onto huge pages: a point query reads a cell's
+/// node slots and records at random in arrays of tens of MiB, and with 4 KiB pages each of those
+/// reads also misses the TLB (mesh_bench on a 1M-cell mesh: cold BVH queries and the scattered
+/// walk about 12% faster with huge pages; ICETRAJ_HUGEPAGES=0 compares).
 template <class T>
 struct CacheLineAllocator {
   using value_type = T;
   static constexpr std::align_val_t kAlign{64};
+  static constexpr std::size_t kHugePage = std::size_t(2) << 20;
   CacheLineAllocator() = default;
   template <class U>
   CacheLineAllocator(const CacheLineAllocator<U>&) noexcept {}
-  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlign)); }
-  void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, kAlign); }
+  static bool onHugePages(std::size_t bytes) { return bytes >= 2 * kHugePage; }
+  T* allocate(std::size_t n) {
+    const std::size_t bytes = n * sizeof(T);
+    if (!onHugePages(bytes)) return static_cast<T*>(::operator new(bytes, kAlign));
+    const std::size_t whole = (bytes + kHugePage - 1) / kHugePage * kHugePage;  // madvise takes whole pages
+    void* p = ::operator new(whole, std::align_val_t{kHugePage});
+    detail::adviseHugePages(p, whole);
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, std::size_t n) noexcept {
+    if (onHugePages(n * sizeof(T)))
+      ::operator delete(p, std::align_val_t{kHugePage});
+    else
+      ::operator delete(p, kAlign);
+  }
   template <class U>
   bool operator==(const CacheLineAllocator<U>&) const noexcept {
     return true;
@@ -162,11 +186,11 @@ class UnstructuredMesh {
   int dim_ = 3;
   std::vector<double> x_, y_, z_, u_, v_, w_, rho_;
   std::vector<double, CacheLineAllocator<double>> rec_;  // node records
-  std::vector<std::int32_t> slots_;                      // cell node slots
+  std::vector<std::int32_t, CacheLineAllocator<std::int32_t>> slots_;  // cell node slots
   std::vector<CellType> type_;
   std::vector<std::int32_t> offset_{0}, conn_;
   std::vector<std::int64_t> file_cell_id_;
-  std::vector<std::int32_t> nbr_;  // kFaceSlots per cell
+  std::vector<std::int32_t, CacheLineAllocator<std::int32_t>> nbr_;  // kFaceSlots per cell
   std::vector<std::string> boundary_names_;
   std::vector<std::uint8_t> boundary_wall_;
   std::vector<std::int64_t> boundary_faces_;

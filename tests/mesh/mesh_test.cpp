@@ -3,10 +3,16 @@
 #include "mesh/mesh.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "kernel/error.hpp"
 #include "mesh/block_mesh.hpp"
@@ -342,6 +348,90 @@ TEST(MeshErrors, FaceSharedByThreeCells) {
   raw.connectivity = {0, 1, 2, 3, 0, 2, 1, 4, 0, 1, 2, 5};
   const std::string e = errorOf([&] { buildMesh(raw, MeshOptions{{}, "", 1, 1, 1, {}, {}}); });
   EXPECT_TRUE(contains(e, "shared by 3 cells")) << e;
+  // Named as in the file, whatever buildMesh renumbered: the cells by their file ids and the
+  // face's nodes by their indices in the file, each in increasing order.
+  raw.cell_ids = {30, 10, 20};
+  const std::string named = errorOf([&] { buildMesh(raw, MeshOptions{{}, "", 1, 1, 1, {}, {}}); });
+  EXPECT_TRUE(contains(named, "the face with nodes 0 1 2 is shared by 3 cells (cell 10 (tetra), cell 20 (tetra), "
+                              "cell 30 (tetra))"))
+      << named;
+  // Of two such faces far apart in a larger mesh (their buckets on different threads), the one
+  // with the lowest node ids after the renumbering along the Morton curve is reported: the fin
+  // below the block (z < 0 comes first), on any thread count and every time.
+  RawMesh big = mixedBlock(30, 0.1);
+  big.source = "fins.vtu";
+  big.cell_ids.resize(big.types.size());
+  for (std::size_t c = 0; c < big.types.size(); ++c) big.cell_ids[c] = std::int64_t(c);
+  const std::int64_t n0 = std::int64_t(big.points.size() / 3);
+  const std::int64_t c0 = std::int64_t(big.types.size());
+  for (const double z : {-5.0, 6.0}) {  // a fin of three tetrahedra on one face
+    const std::int64_t b = std::int64_t(big.points.size() / 3);
+    big.points.insert(big.points.end(), {0.5, 0.5, z, 1.5, 0.5, z, 0.5, 1.5, z, 0.5, 0.5, z + 1, 0.5, 0.5, z - 1,
+                                         1.5, 1.5, z + 1});
+    for (const std::int64_t apex : {3, 4, 5}) {
+      const std::int64_t nodes[4] = {b, apex == 4 ? b + 2 : b + 1, apex == 4 ? b + 1 : b + 2, b + apex};
+      big.types.push_back(CellType::Tetra);
+      big.connectivity.insert(big.connectivity.end(), nodes, nodes + 4);
+      big.offsets.push_back(std::int64_t(big.connectivity.size()));
+      big.cell_ids.push_back(1000000 + std::int64_t(big.cell_ids.size()) - c0);
+    }
+  }
+  big.point_data["U"].values.resize(big.points.size(), 0.0);  // the fins' nodes: 3 components each
+  const std::string want = "the face with nodes " + std::to_string(n0) + " " + std::to_string(n0 + 1) + " " +
+                           std::to_string(n0 + 2) + " is shared by 3 cells (cell 1000000 (tetra), cell 1000001 (tetra), " +
+                           "cell 1000002 (tetra))";
+  for (int threads : {1, 2, 2, 2, 2, 2, 2, 2, 2}) {
+    omp_set_num_threads(threads);
+    const std::string e1 = errorOf([&] { buildMesh(big); });
+    EXPECT_TRUE(contains(e1, want)) << threads << " threads: " << e1;
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}
+
+// Face adjacency against a search by face key over every cell's faces: each interior face's
+// neighbour is the one other cell with the same nodes, each hull face has no other cell.
+TEST(Mesh, AdjacencyIsTheCellSharingEachFacesNodes) {
+  for (const bool reorder : {true, false}) {
+    MeshOptions o;
+    o.reorder = reorder;
+    const UnstructuredMesh m = buildMesh(mixedBlock(7, 0.2), o);
+    std::map<std::vector<std::int32_t>, std::vector<std::pair<std::int32_t, int>>> by_nodes;
+    for (std::int32_t c = 0; c < m.cellCount(); ++c)
+      for (int f = 0; f < m.faceCount(c); ++f) {
+        std::int32_t fn[4];
+        std::vector<std::int32_t> key(fn, fn + m.faceNodes(c, f, fn));
+        std::sort(key.begin(), key.end());
+        by_nodes[key].push_back({c, f});
+      }
+    int interior = 0, hull = 0;
+    for (const auto& [key, cells] : by_nodes) {
+      ASSERT_LE(cells.size(), 2u);
+      if (cells.size() == 1) {
+        ++hull;
+        EXPECT_TRUE(UnstructuredMesh::isBoundary(m.neighbour(cells[0].first, cells[0].second)));
+        continue;
+      }
+      ++interior;
+      EXPECT_EQ(m.neighbour(cells[0].first, cells[0].second), cells[1].first);
+      EXPECT_EQ(m.neighbour(cells[1].first, cells[1].second), cells[0].first);
+    }
+    EXPECT_GT(interior, 1000);
+    EXPECT_GT(hull, 100);
+  }
+}
+
+// Arrays of 4 MiB and more start on a 2 MiB boundary (huge pages, CacheLineAllocator); smaller
+// ones on a cache line.
+TEST(Mesh, LargeArraysAreAlignedForHugePages) {
+  std::vector<double, CacheLineAllocator<double>> small(1000, 1.0), large(std::size_t(1) << 20, 2.0);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(small.data()) % 64, 0u);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(large.data()) % (std::size_t(2) << 20), 0u);
+  large.resize(std::size_t(3) << 20, 3.0);  // a reallocation frees with the alignment it allocated with
+  EXPECT_EQ(large[0], 2.0);
+  EXPECT_EQ(large.back(), 3.0);
+  const UnstructuredMesh m = buildMesh(mixedBlock(40, 0.1));  // node slots: 8 per cell, > 4 MiB
+  ASSERT_GE(std::size_t(m.cellCount()) * 8 * sizeof(std::int32_t), std::size_t(4) << 20);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(m.cellNodeSlots(0)) % (std::size_t(2) << 20), 0u);
 }
 
 TEST(MeshWarnings, IsolatedNodesAndForeignBoundaryFaces) {
