@@ -4,7 +4,8 @@
 // default; ICETRAJ_MESH_BENCH_N, ICETRAJ_MESH_BENCH_JITTER change them), cut by x-slab into
 // hexahedra, pyramids, wedges and tetrahedra (1,029,600 cells at n = 60), carrying a linear
 // velocity field; our MeshFlowField on it; 65,536 random points in the cube (std::mt19937_64
-// rng(1)). Also the per-query counters and the cold-BVH benchmark body both run.
+// rng(1)). ICETRAJ_MESH_BENCH_CELLS=tetrahedra (hexahedra, wedges, pyramids) cuts every block the
+// same way instead. Also the per-query counters and the cold-BVH benchmark body both run.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <cstdlib>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "mesh/block_mesh.hpp"
@@ -39,6 +41,14 @@ inline BlockMeshFixture makeBlockMeshFixture() {
   s.nx = s.ny = s.nz = x.n;
   s.jitter = 0.15;
   if (const char* e = std::getenv("ICETRAJ_MESH_BENCH_JITTER")) s.jitter = std::atof(e);
+  if (const char* e = std::getenv("ICETRAJ_MESH_BENCH_CELLS")) {  // one type instead of the x-slab mix
+    const std::string t = e;
+    s.mix = t == "hexahedra"    ? mesh::BlockMix::Hexahedra
+            : t == "pyramids"   ? mesh::BlockMix::Pyramids
+            : t == "wedges"     ? mesh::BlockMix::Wedges
+            : t == "tetrahedra" ? mesh::BlockMix::Tetrahedra
+                                : mesh::BlockMix::Mixed;
+  }
   s.seed = 2005;
   const auto t0 = std::chrono::steady_clock::now();
   mesh::RawMesh raw = mesh::blockMesh(s);

@@ -129,7 +129,8 @@ void BM_BvhTraversalOnly(benchmark::State& st) {
 
 // The machine's latency of one dependent load at a random line of a buffer of Arg MiB (a random
 // cyclic permutation, chased): the unit a cold query pays per level of the BVH beyond the caches
-// and per step of cell -> node slots -> node records. Not a measure of our code.
+// and per step of cell -> node slots -> node records. Not a measure of our code. (The buffer is
+// allocated as the mesh's arrays are: on huge pages from 4 MiB, unless ICETRAJ_HUGEPAGES=0.)
 void BM_MemoryLatency(benchmark::State& st) {
   const std::size_t lines = (std::size_t(st.range(0)) << 20) / 64;
   std::vector<std::size_t, im::CacheLineAllocator<std::size_t>> next(lines * 8);

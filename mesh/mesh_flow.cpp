@@ -197,7 +197,7 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
     for (int a = 0; a < 3; ++a) pl[a] = loadLanes(pos[a], lanes) - M.X0[a];
     // The lane's last answer in this cell moved by the inverse Jacobian there (Newton's first step,
     // without evaluating the map): one iteration fewer for a point a few % of a cell from the last.
-    V4 pred[3], pc[3], Jinv[3][3];
+    V4 pred[3], pc[3], Jinv[3][3] = {};
     for (int a = 0; a < 3; ++a) pc[a] = detail::load4(block + kPack * (lc::kPLast + a)) - M.X0[a];
     V4 move{};
     for (int a = 0; a < 3; ++a) {
@@ -208,8 +208,14 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
     }
     // (NaN fails: no prediction. A move of half a cell or more, e.g. a lane whose point jumped while
     // it kept its cell hint, is an extrapolation, not a prediction.)
-    const B4 predicted = (move < 0.5) & (pred[0] == pred[0]) & (pred[1] == pred[1]) & (pred[2] == pred[2]) &
-                         (~M.is_pyramid | (pred[2] < 0.9));
+    // An affine cell's prediction is its answer (lane_cache::kAffine): such lanes skip Newton, and
+    // their entries are never written back, so that the answer is J^-1 (p - X0) whatever the
+    // lanes beside them do.
+    const B4 affine = detail::load4(block + kPack * lc::kAffine) != 0;
+    const B4 newton = hit & ~affine;
+    const B4 predicted = ((move < 0.5) & (pred[0] == pred[0]) & (pred[1] == pred[1]) & (pred[2] == pred[2]) &
+                          (~M.is_pyramid | (pred[2] < 0.9))) |
+                         affine;
     for (int a = 0; a < 3; ++a) start[a] = pred[a];
     if (!(predicted[0] & predicted[1] & predicted[2] & predicted[3])) {
       // No prediction (the cell just entered; a pyramid's near its apex): the lane's last xi where
@@ -220,20 +226,36 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
       const B4 use = finite & (M.violation(given) <= 1e-6) & (~M.is_pyramid | (given[2] < 0.9));
       for (int a = 0; a < 3; ++a) start[a] = predicted ? pred[a] : use ? given[a] : detail::centreOf(M.kind, a);
     }
-    const B4 converged = detail::newtonCached(M, pl, start, hit, X, Jinv);
+    // An affine lane's answer counts as converged unless the point is far from the cell (beyond
+    // kFarStep in xi), where Newton's first step would have failed: such a lane is located again
+    // from its own cell, as before, not walked on from a neighbour.
+    const B4 near = detail::maxAbs3(pred) <= detail::kFarStep;
+    B4 converged = hit & near;
+    if (detail::any4(newton)) {
+      const B4 newton_converged = detail::newtonCached(M, pl, start, newton, X, Jinv);
+      for (int a = 0; a < 3; ++a) X[a] = affine ? pred[a] : X[a];
+      converged = affine ? converged : newton_converged;
+    } else {
+      for (int a = 0; a < 3; ++a) X[a] = pred[a];  // all affine: no Newton (a tetrahedral mesh)
+    }
     V4 violation, f[4];
     const B4 ok = detail::insideCached(M, X, &violation);
     detail::fieldCached(M, X, comps, f);
     const B4 accept = converged & ok & hit;
     const bool all = accept[0] & accept[1] & accept[2] & accept[3];
-    // The accepted lanes' last answer, for the next query's predictor (the others keep theirs).
-    auto keep = [&](int k, V4 v) {
-      detail::store4(block + kPack * k, all ? v : accept ? v : detail::load4(block + kPack * k));
-    };
-    for (int a = 0; a < 3; ++a) {
-      keep(lc::kXiLast + a, X[a]);
-      keep(lc::kPLast + a, pl[a] + M.X0[a]);
-      for (int b = 0; b < 3; ++b) keep(lc::kJinv + 3 * a + b, Jinv[a][b]);
+    // The accepted lanes' last answer, for the next query's predictor (the others keep theirs;
+    // affine lanes need none).
+    const B4 renew = accept & ~affine;
+    if (detail::any4(renew)) {
+      const bool every = renew[0] & renew[1] & renew[2] & renew[3];
+      auto keep = [&](int k, V4 v) {
+        detail::store4(block + kPack * k, every ? v : renew ? v : detail::load4(block + kPack * k));
+      };
+      for (int a = 0; a < 3; ++a) {
+        keep(lc::kXiLast + a, X[a]);
+        keep(lc::kPLast + a, pl[a] + M.X0[a]);
+        for (int b = 0; b < 3; ++b) keep(lc::kJinv + 3 * a + b, Jinv[a][b]);
+      }
     }
     if (all) {
       // all four (the usual case): vector stores
@@ -262,7 +284,8 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
       }
       const std::int32_t c = q.cell[il];
       if (converged[l] && violation[l] > elements::kInsideTol && interiorCell(m, c)) {
-        // Just outside an interior cell (converged, a small step of a trajectory): the walk goes
+        // Just outside an interior cell (converged, or affine and near: a small step of a
+        // trajectory): the walk goes
         // on from the neighbour across the violated parametric face, without testing this cell
         // again. (The locator's own test may pick the face whose plane the point is clearly
         // beyond instead; inside the mesh either walk ends in the cell that holds the point. Next

@@ -10,7 +10,8 @@
 // the same monomials for any field interpolated with the cell's shape functions (thesis eqs
 // 3.1-3.28; the hexahedron uses all eight, a wedge drops ab and abt, a tetrahedron keeps the
 // linear ones, a pyramid is linear plus its rational term g). Only a lane that this cached test
-// finds inside (Newton converged by newtonPacked's rules, inside by kInsideTol) takes its answer;
+// finds inside (Newton converged by newtonPacked's rules, or the direct inverse of an affine cell:
+// lane_cache::kAffine; inside by kInsideTol) takes its answer;
 // every other lane goes to CellLocator::findBatch: from the neighbour across the violated face
 // when the lane has just left an interior cell, else from the same cell, tested again from
 // scratch. So the cache changes answers at round-off (xi to ~1e-12,
@@ -40,7 +41,12 @@ constexpr int kXiLast = 27;  // its xi, 3 columns
 constexpr int kPLast = 30;   // its point, 3 columns
 constexpr int kJinv = 33;    // the inverse Jacobian of Newton's last step there, (J^-1)[a][b] at kJinv + 3 a + b;
                              // NaN at kJinv: none (the cell was just entered)
-constexpr int kField = 42;   // F[c][j] at kField + 8 c + j, c = u, v, w (, rho), j = 0 constant, 1..7 as A
+// 1: the map is affine (every tetrahedron; another type whose nonlinear coefficients are all
+// exactly 0, as in an axis-aligned undistorted grid) and regular. Its Jacobian is then constant:
+// kJinv holds its inverse (cofactors, exact to round-off), kXiLast 0 and kPLast X0 for good, so
+// that the predictor above is the answer, xi = J^-1 (p - X0), with no Newton.
+constexpr int kAffine = 42;
+constexpr int kField = 43;   // F[c][j] at kField + 8 c + j, c = u, v, w (, rho), j = 0 constant, 1..7 as A
 /// The key of cell c's entry filled by a field with tag (1 .. 2^21, from FlowField::id): one
 /// exact double per (field, cell), so that a cache another field filled on the same mesh (two
 /// solutions on one grid sharing a caller's FlowQuery::cache) is never read as this one's.
@@ -99,6 +105,8 @@ inline void monomials(int kind, const double* f, double* m) {
   }
 }
 
+inline B4 invert3(const V4 (*J)[3], V4 (*Jinv)[3]);
+
 /// Fills lane l (0..kPack) of a cache block with cell c (kind = laneCacheKind of its type, >= 0)
 /// for the field with the given tag (fieldTag);
 /// components 3 or 4 (u, v, w and rho, from the node records).
@@ -126,6 +134,27 @@ inline void fillLaneCache(const UnstructuredMesh& m, double tag, std::int32_t c,
   }
   col(kSize) = size;
   col(kJinv) = std::nan("");
+  col(kAffine) = 0;
+  bool affine = true;  // the monomials after the linear ones have no coefficient
+  for (int j = 3; j < 7; ++j)
+    for (int i = 0; i < 3; ++i) affine = affine && col(kMap + 3 * j + i) == 0;
+  if (affine) {
+    // J = dx/d(r, s, t) = [A0, A1, A2 - c (A0 + A1)], inverted by the code Newton uses
+    const double shift = kind == 2 ? 0.5 : 0.0;  // c of the form above
+    V4 J[3][3], Jinv[3][3];
+    for (int i = 0; i < 3; ++i) {
+      const double a0 = col(kMap + i), a1 = col(kMap + 3 + i), a2 = col(kMap + 6 + i);
+      J[i][0] = splat4(a0), J[i][1] = splat4(a1), J[i][2] = splat4(a2 - shift * (a0 + a1));
+    }
+    if (invert3(J, Jinv)[0]) {
+      col(kAffine) = 1;
+      for (int a = 0; a < 3; ++a) {
+        col(kXiLast + a) = 0;
+        col(kPLast + a) = col(kX0 + a);
+        for (int b = 0; b < 3; ++b) col(kJinv + 3 * a + b) = Jinv[a][b][0];
+      }
+    }
+  }
   for (int ci = 0; ci < components; ++ci) {
     double mono[8];
     monomials(kind, v[3 + ci], mono);

@@ -341,6 +341,84 @@ TEST(LaneCache, ALaneInItsCachedCellIsAnsweredFromTheCache) {
   for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(L.entry(lc::kKey, i), lc::keyOf(lc::fieldTag(field.id()), L.cell[i]));
 }
 
+// An affine cell (every tetrahedron; a hexahedron of an undistorted grid) is cached with its exact,
+// constant inverse map, and its lanes are answered by it: xi = J^-1 (p - X0), the entry's last
+// answer (xi 0 at X0) never written back, so that the answer does not depend on the lane's past
+// or its neighbours. A distorted hexahedron is not affine, and its entry follows the lane.
+TEST(LaneCache, AnAffineCellIsAnsweredByItsInverseMap) {
+  struct Case {
+    BlockMix mix;
+    double jitter;
+    bool affine;
+  };
+  for (const Case c : {Case{BlockMix::Tetrahedra, 0.15, true}, Case{BlockMix::Hexahedra, 0.0, true},
+                       Case{BlockMix::Wedges, 0.0, true}, Case{BlockMix::Pyramids, 0.0, true},
+                       Case{BlockMix::Hexahedra, 0.15, false}}) {
+    SCOPED_TRACE(testing::Message() << "mix " << int(c.mix) << " jitter " << c.jitter);
+    const auto mesh = mixedMesh(c.mix, c.jitter, false);
+    const MeshFlowField field(mesh);
+    constexpr std::size_t kN = 16;
+    Lanes L(kN, field.laneCacheColumns()), plain(kN, field.laneCacheColumns());
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> U(0.1, 0.9);
+    for (std::size_t i = 0; i < kN; ++i) L.x[i] = plain.x[i] = U(rng), L.y[i] = plain.y[i] = U(rng), L.z[i] = plain.z[i] = U(rng);
+    L.sample(field, true);
+    for (std::size_t i = 0; i < kN; ++i) {
+      ASSERT_EQ(L.flag[i], ik::kFlowOk);
+      EXPECT_EQ(L.entry(lc::kAffine, i), c.affine ? 1.0 : 0.0) << i;
+      if (!c.affine) continue;
+      // the stored inverse inverts the cell's Jacobian, and the last answer is xi 0 at node 0
+      double X[8][3], J[3][3];
+      mesh->gatherNodes(L.cell[i], X);
+      const double centre[3] = {0.25, 0.25, 0.25};
+      jacobian(mesh->cellType(L.cell[i]), X, centre, J);
+      for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) {
+          double id = 0;
+          for (int k = 0; k < 3; ++k) id += L.entry(lc::kJinv + 3 * a + k, i) * J[k][b];
+          EXPECT_NEAR(id, a == b ? 1.0 : 0.0, 1e-12);
+        }
+        EXPECT_EQ(L.entry(lc::kXiLast + a, i), 0.0);
+        EXPECT_EQ(L.entry(lc::kPLast + a, i), X[0][a]);
+      }
+    }
+    const std::vector<double> filled = L.cache;
+    const std::vector<std::int32_t> first_cell = L.cell;
+    // small moves inside the cells: answered from the cache, as the uncached path answers
+    for (int step = 0; step < 5; ++step) {
+      for (std::size_t i = 0; i < kN; ++i) L.x[i] = plain.x[i] = plain.x[i] + 1e-4, L.y[i] = plain.y[i] -= 2e-4;
+      L.sample(field, true);
+      plain.sample(field, false);
+      for (std::size_t i = 0; i < kN; ++i) {
+        ASSERT_EQ(L.cell[i], plain.cell[i]);
+        EXPECT_NEAR(L.u[i], plain.u[i], 1e-11);
+        for (int a = 0; a < 3; ++a) EXPECT_NEAR(L.xi[a * kN + i], plain.xi[a * kN + i], 1e-12);
+      }
+    }
+    // (the lanes still in their first cell: a lane that changed cell has another cell's entry)
+    int stayed = 0, rewritten = 0;
+    for (std::size_t i = 0; i < kN; ++i) {
+      if (L.cell[i] != first_cell[i]) continue;
+      ++stayed;
+      bool changed = false;
+      for (int k = lc::kXiLast; k < lc::kAffine; ++k)
+        changed = changed || L.entry(k, i) != filled[(i / 4) * 4 * L.columns + 4 * std::size_t(k) + i % 4];
+      rewritten += changed;
+    }
+    EXPECT_GE(stayed, int(kN) / 2);
+    EXPECT_EQ(rewritten, c.affine ? 0 : stayed);
+    // A jump of several cells while the hint stays (inside the mesh, and out through its faces):
+    // the cell and flag of the uncached path.
+    for (std::size_t i = 0; i < kN; ++i) L.x[i] = plain.x[i] = plain.x[i] + 0.45, L.z[i] = plain.z[i] = plain.z[i] - 0.3;
+    L.sample(field, true);
+    plain.sample(field, false);
+    for (std::size_t i = 0; i < kN; ++i) {
+      ASSERT_EQ(L.flag[i], plain.flag[i]) << i;
+      EXPECT_EQ(L.cell[i], plain.cell[i]) << i;
+    }
+  }
+}
+
 // Every type reproduces a linear field exactly through the cached path too (the thesis' check of
 // an interpolation, section 3.1.4), at points moving a little inside their cells.
 TEST(LaneCache, ALinearFieldIsReproducedExactlyFromTheCache) {
