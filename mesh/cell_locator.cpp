@@ -6,12 +6,16 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "kernel/error.hpp"
 #include "mesh/detail/cell_test.hpp"
 #include "mesh/detail/float_round.hpp"
+#include "mesh/detail/morton.hpp"
 #include "mesh/detail/packed_test.hpp"
 
 namespace icetraj::mesh {
@@ -573,6 +577,35 @@ void CellLocator::findBatch(std::size_t n, const double* x, const double* y, con
         }
     }
   }
+}
+
+void CellLocator::findMany(std::size_t n, const double* x, const double* y, const double* z, Location* out) const {
+  const UnstructuredMesh& m = *impl_->mesh;
+  // A few points: no order to gain (and nothing to sort).
+  constexpr std::size_t kSortFrom = 256;
+  if (n < kSortFrom) {
+    for (std::size_t i = 0; i < n; ++i) out[i] = find({x[i], y[i], z[i]});
+    return;
+  }
+  const Vec3 lo = m.lower(), hi = m.upper();
+  const double span[3] = {std::max(hi[0] - lo[0], 1e-300), std::max(hi[1] - lo[1], 1e-300),
+                          std::max(hi[2] - lo[2], 1e-300)};
+  const std::vector<std::size_t> order = detail::mortonOrder(n, x, y, z, lo.data(), span, m.dimension());
+  const std::int64_t count = std::int64_t(n);
+  // Each thread a contiguous run of the order: its queries stay close to each other. (An
+  // exception must not leave an OpenMP region: the first is kept and rethrown.)
+  std::exception_ptr error;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < count; ++k) {
+    const std::size_t i = order[std::size_t(k)];
+    try {
+      out[i] = find({x[i], y[i], z[i]});
+    } catch (...) {
+#pragma omp critical(icetraj_find_many)
+      if (!error) error = std::current_exception();
+    }
+  }
+  if (error) std::rethrow_exception(error);
 }
 
 std::int32_t CellLocator::locate(const Vec3& p, std::int32_t hint) const {

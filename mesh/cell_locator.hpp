@@ -88,6 +88,17 @@ class CellLocator {
    */
   void findBatch(std::size_t n, const double* x, const double* y, const double* z, const std::uint8_t* active,
                  const std::int32_t* hint, const double* const* xi_start, Location* out) const;
+  /**
+   * Cold location of n points (SoA) with no hints: out[i] = find({x[i], y[i], z[i]}), bit for bit,
+   * for every i. Faster than find() point by point in the caller's order when the points are
+   * scattered over a mesh larger than the caches: they are located in the Morton order of their
+   * positions in the mesh's box, so that consecutive queries share the BVH's nodes, the cells and
+   * their nodes in cache (bench/mesh_bench.cpp BM_ColdBvhMany: about half the time per point of
+   * BM_ColdBvh on the 1M-cell benchmark mesh), on OpenMP threads, each taking a run of that order.
+   * For points along a line or a traverse, find() with the previous point's cell as the hint
+   * (a few hops each) is faster still.
+   */
+  void findMany(std::size_t n, const double* x, const double* y, const double* z, Location* out) const;
 
   // ---- the pieces, for tests and benchmarks -----------------------------------------------
   /// Walk only, from start (no fallback): Inside, Failed, or Outside with boundary >= 0 when the

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "kernel/error.hpp"
+#include "mesh/detail/morton.hpp"
 #include "mesh/elements.hpp"
 
 namespace icetraj::mesh {
@@ -597,23 +598,10 @@ UnstructuredMesh buildMesh(const RawMesh& raw, const MeshOptions& opt) {
     std::vector<std::pair<std::uint64_t, std::int32_t>> order(nc);
     const double span[3] = {std::max(m.hi_[0] - m.lo_[0], 1e-300), std::max(m.hi_[1] - m.lo_[1], 1e-300),
                             std::max(m.hi_[2] - m.lo_[2], 1e-300)};
-    auto spread = [](std::uint64_t v) {  // 21 bits -> every third bit
-      v &= 0x1fffff;
-      v = (v | v << 32) & 0x1f00000000ffffULL;
-      v = (v | v << 16) & 0x1f0000ff0000ffULL;
-      v = (v | v << 8) & 0x100f00f00f00f00fULL;
-      v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-      v = (v | v << 2) & 0x1249249249249249ULL;
-      return v;
-    };
 #pragma omp parallel for schedule(static)
     for (std::int64_t ci = 0; ci < std::int64_t(nc); ++ci) {
       const Vec3 g = m.cellCentroid(std::int32_t(ci));
-      std::uint64_t code = 0;
-      for (int a = 0; a < dim; ++a) {
-        const double u = std::clamp((g[a] - m.lo_[a]) / span[a], 0.0, 1.0);
-        code |= spread(static_cast<std::uint64_t>(u * double(0x1fffff))) << a;
-      }
+      const std::uint64_t code = detail::mortonCode(g.data(), m.lo_.data(), span, dim);
       order[std::size_t(ci)] = {code, std::int32_t(ci)};
     }
     __gnu_parallel::sort(order.begin(), order.end());

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <vector>
 
 #include "kernel/error.hpp"
 #include "mesh/detail/lane_cache.hpp"
+#include "mesh/detail/morton.hpp"
 #include "mesh/elements.hpp"
 
 namespace icetraj::mesh {
@@ -343,6 +345,60 @@ void MeshFlowField::store(const FlowQuery& q, std::size_t i, const Location& L, 
   if (q.cell) q.cell[i] = L.cell;
   if (keep_xi)
     for (int a = 0; a < 3; ++a) q.xi[a][i] = L.status == LocateStatus::Inside ? L.xi[a] : std::nan("");
+}
+
+void MeshFlowField::sampleScattered(const FlowQuery& q) const {
+  const UnstructuredMesh& m = *mesh_;
+  std::vector<std::size_t> order;
+  constexpr std::size_t kSortFrom = 256;  // fewer: no order to gain
+  if (q.n >= kSortFrom) {
+    const Vec3 lo = m.lower(), hi = m.upper();
+    const double span[3] = {std::max(hi[0] - lo[0], 1e-300), std::max(hi[1] - lo[1], 1e-300),
+                            std::max(hi[2] - lo[2], 1e-300)};
+    order = detail::mortonOrder(q.n, q.x, q.y, q.z, lo.data(), span, m.dimension());
+  } else {
+    order.resize(q.n);
+    for (std::size_t i = 0; i < q.n; ++i) order[i] = i;
+  }
+  // Runs of kChunk points of that order, each gathered, sampled with no hints and scattered back.
+  constexpr std::size_t kChunk = 64;
+  const std::int64_t chunks = std::int64_t((q.n + kChunk - 1) / kChunk);
+  const bool rho_out = q.rho && m.hasDensity();
+  std::exception_ptr error;  // (an exception must not leave the OpenMP region)
+#pragma omp parallel for schedule(static) if (chunks > 4)
+  for (std::int64_t c = 0; c < chunks; ++c) {
+    const std::size_t k0 = std::size_t(c) * kChunk, k1 = std::min(q.n, k0 + kChunk);
+    double x[kChunk], y[kChunk], z[kChunk], u[kChunk], v[kChunk], w[kChunk], rho[kChunk];
+    std::uint8_t act[kChunk], flag[kChunk];
+    std::int32_t cell[kChunk];
+    for (std::size_t k = k0; k < k1; ++k) {
+      const std::size_t i = order[k], j = k - k0;
+      x[j] = q.x[i], y[j] = q.y[i], z[j] = q.z[i];
+      act[j] = !q.active || q.active[i];
+      cell[j] = -1;
+    }
+    FlowQuery s;
+    s.n = k1 - k0;
+    s.x = x, s.y = y, s.z = z, s.active = act;
+    s.u = u, s.v = v, s.w = w, s.rho = rho_out ? rho : nullptr;
+    s.cell = cell, s.flag = flag;
+    try {
+      sample(s);
+    } catch (...) {
+#pragma omp critical(icetraj_sample_scattered)
+      if (!error) error = std::current_exception();
+      continue;
+    }
+    for (std::size_t k = k0; k < k1; ++k) {
+      const std::size_t i = order[k], j = k - k0;
+      if (!act[j]) continue;
+      q.u[i] = u[j], q.v[i] = v[j], q.w[i] = w[j];
+      if (rho_out) q.rho[i] = rho[j];
+      if (q.flag) q.flag[i] = flag[j];
+      if (q.cell) q.cell[i] = cell[j];
+    }
+  }
+  if (error) std::rethrow_exception(error);
 }
 
 Vec3 MeshFlowField::velocityAt(const Vec3& p, std::int32_t hint, std::uint8_t* flag, std::int32_t* cell) const {

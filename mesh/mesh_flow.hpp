@@ -56,6 +56,15 @@ class MeshFlowField final : public kernel::FlowField {
   /// query with FlowQuery::cache, cell and xi; 2D: none.
   std::size_t laneCacheColumns() const override;
 
+  /**
+   * sample() for many scattered points with no hints (a probe, a field transfer): for each active
+   * lane the answer sample() gives that point alone with no hint (cell -1), bit for bit, whatever
+   * the other points; q.cell (optional) is output only, q.xi and q.cache are ignored. The points
+   * are located and interpolated in their Morton order in the mesh's box, so that consecutive ones
+   * share the BVH's nodes, cells and node records in cache (CellLocator::findMany), on OpenMP
+   * threads, each taking a run of that order.
+   */
+  void sampleScattered(const kernel::FlowQuery& q) const;
   /// The velocity sample() would give at p (flag and cell out when given).
   Vec3 velocityAt(const Vec3& p, std::int32_t hint = -1, std::uint8_t* flag = nullptr,
                   std::int32_t* cell = nullptr) const;

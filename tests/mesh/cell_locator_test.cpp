@@ -377,3 +377,46 @@ TEST(CellLocator, PackedFirstHopIsTheWalksFirstHop) {
 
 }  // namespace
 }  // namespace icetraj::mesh
+
+namespace icetraj::mesh {
+namespace {
+
+/// findMany(points) against find() point by point: the same Location, bit for bit.
+void expectFindManyIsFind(const UnstructuredMesh& m, std::size_t n, std::uint64_t seed) {
+  const CellLocator loc(m);
+  std::mt19937_64 rng(seed);
+  std::vector<double> x(n), y(n), z(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    // a fifth of them up to 5% outside the box (outside: the boundary behind them)
+    const Vec3 p = randomPoint(rng, m, i % 5 == 0 ? 0.05 : 0.0);
+    x[i] = p[0], y[i] = p[1], z[i] = p[2];
+  }
+  x[3] = std::nan("");  // a NaN coordinate: outside, wherever it sorts
+  std::vector<Location> out(n);
+  loc.findMany(n, x.data(), y.data(), z.data(), out.data());
+  int inside = 0, outside_known = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Location L = loc.find({x[i], y[i], z[i]});
+    ASSERT_EQ(int(L.status), int(out[i].status)) << i;
+    ASSERT_EQ(L.cell, out[i].cell) << i;
+    EXPECT_EQ(L.boundary, out[i].boundary) << i;
+    EXPECT_EQ(L.nodes, out[i].nodes) << i;
+    for (int k = 0; k < L.nodes; ++k) EXPECT_EQ(L.weights[k], out[i].weights[k]) << i;
+    for (int a = 0; a < 3 && L.status == LocateStatus::Inside; ++a) EXPECT_EQ(L.xi[a], out[i].xi[a]) << i;
+    inside += L.status == LocateStatus::Inside;
+    outside_known += L.status == LocateStatus::Outside && L.boundary >= 0;
+  }
+  EXPECT_EQ(int(out[3].status), int(LocateStatus::Outside));
+  EXPECT_GT(inside, int(n) / 2);  // (the test means something: most points are inside ...)
+  EXPECT_GE(outside_known, std::max<int>(1, int(n) / 200));  // ... and some outside, behind a known boundary
+}
+
+TEST(CellLocator, FindManyGivesWhatFindGivesEachPoint) {
+  expectFindManyIsFind(mixedMesh(10, 0.15), 5000, 41);
+  expectFindManyIsFind(buildMesh(planarMesh(30, 20, {-1, -1, 0}, {2, 1, 0}, 0.2, 6), MeshOptions{{}, "", 1, 1, 1, {}, {}}),
+                       3000, 42);  // 2D: z is ignored
+  expectFindManyIsFind(mixedMesh(4, 0.1), 100, 43);  // fewer than findMany sorts
+}
+
+}  // namespace
+}  // namespace icetraj::mesh

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -130,6 +131,46 @@ TEST(MeshFlow, ABatchGivesEachLaneWhatItGetsAlone) {
     EXPECT_EQ(v[2], b.w[i]) << i;
     EXPECT_EQ(flag, b.flag[i]) << i;
     EXPECT_EQ(cell, b.cell[i]) << i;
+  }
+}
+
+// sampleScattered: every point as sample() gives it alone with no hint, bit for bit, in whatever
+// (Morton) order and on whichever thread it was located; inactive lanes untouched, hints ignored.
+TEST(MeshFlow, ScatteredPointsGetWhatEachGetsAloneWithoutAHint) {
+  for (const bool freestream : {false, true}) {
+    MeshFlowOptions o;
+    if (freestream) o.outside = OutsidePolicy::Freestream, o.freestream = {65.2, 0, -1};
+    const MeshFlowField flow(flowMesh(), o);
+    std::vector<Vec3> pts;
+    for (int i = 0; i < 3000; ++i)
+      pts.push_back({-0.05 + 1.1 * std::fmod(0.37 * i, 1.0), -0.05 + 1.1 * std::fmod(0.61 * i, 1.0),
+                     -0.05 + 1.1 * std::fmod(0.83 * i, 1.0)});
+    Batch b(pts);
+    for (std::size_t i = 0; i < pts.size(); ++i) b.active[i] = i % 13 != 4, b.cell[i] = 5;  // (hints: ignored)
+    flow.sampleScattered(b.query());
+    int counts[4] = {};
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (!b.active[i]) {
+        EXPECT_EQ(b.u[i], -99.0) << i;
+        EXPECT_EQ(b.flag[i], 77) << i;
+        EXPECT_EQ(b.cell[i], 5) << i;
+        continue;
+      }
+      std::int32_t cell = -1;
+      const ik::PointSample r = ik::samplePoint(flow, pts[i], &cell);
+      EXPECT_EQ(r.velocity[0], b.u[i]) << i;
+      EXPECT_EQ(r.velocity[1], b.v[i]) << i;
+      EXPECT_EQ(r.velocity[2], b.w[i]) << i;
+      EXPECT_EQ(r.rho, b.rho[i]) << i;
+      ASSERT_EQ(r.flag, b.flag[i]) << i;
+      EXPECT_EQ(cell, b.cell[i]) << i;
+      ++counts[std::min<int>(b.flag[i], 3)];
+    }
+    EXPECT_GT(counts[ik::kFlowOk], 2000);  // mostly inside; some behind the wall (and, without the
+    EXPECT_GT(counts[ik::kFlowWall], 10);  // freestream policy, outside)
+    if (!freestream) {
+      EXPECT_GT(counts[ik::kFlowOutside], 10);
+    }
   }
 }
 
