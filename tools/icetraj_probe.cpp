@@ -11,6 +11,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -194,23 +195,31 @@ int main(int argc, char** argv) {
     mo.velocity = velocityField(velocity, raw);
     const icetraj::mesh::MeshFlowField flow(icetraj::mesh::buildMesh(raw, mo));
     for (const std::string& w : flow.mesh().warnings()) std::fprintf(stderr, "icetraj-probe: warning: %s\n", w.c_str());
+    // All points at once, each located with no hint (its answer does not depend on the others), in
+    // their Morton order on all threads (MeshFlowField::sampleScattered), then written in input order.
+    const std::size_t n = pts.size();
+    std::vector<double> x(n), y(n), z(n), u(n), v(n), w(n);
+    std::vector<std::uint8_t> flag(n);
+    std::vector<std::int32_t> cell(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = pts[i].x[0], y[i] = pts[i].x[1], z[i] = pts[i].x[2];
+    icetraj::kernel::FlowQuery q;
+    q.n = n;
+    q.x = x.data(), q.y = y.data(), q.z = z.data();
+    q.u = u.data(), q.v = v.data(), q.w = w.data();
+    q.flag = flag.data(), q.cell = cell.data();
+    flow.sampleScattered(q);
     std::string out = "x,y,z,u,v,w,cell\n";
-    std::int32_t hint = -1;
-    for (const Point& p : pts) {
-      std::uint8_t flag = 0;
-      std::int32_t cell = -1;
-      const icetraj::kernel::Vec3 v = flow.velocityAt({p.x[0], p.x[1], p.x[2]}, hint, &flag, &cell);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Point& p = pts[i];
       out += p.text[0] + "," + p.text[1] + "," + p.text[2] + ",";
-      if (flag == icetraj::kernel::kFlowOk) {
-        out += number(v[0], digits) + "," + number(v[1], digits) + "," + number(v[2], digits) + "," +
-               std::to_string(flow.mesh().fileCellId(cell)) + "\n";
-      } else if (flag == icetraj::kernel::kFlowFailed) {
-        out += "failed,failed,failed," + std::to_string(cell >= 0 ? flow.mesh().fileCellId(cell) : -1) + "\n";
+      if (flag[i] == icetraj::kernel::kFlowOk) {
+        out += number(u[i], digits) + "," + number(v[i], digits) + "," + number(w[i], digits) + "," +
+               std::to_string(flow.mesh().fileCellId(cell[i])) + "\n";
+      } else if (flag[i] == icetraj::kernel::kFlowFailed) {
+        out += "failed,failed,failed," + std::to_string(cell[i] >= 0 ? flow.mesh().fileCellId(cell[i]) : -1) + "\n";
       } else {
         out += "outside,outside,outside,outside\n";
       }
-      // The next point walks from here: points along a line or a traverse are found in a few hops.
-      if (cell >= 0) hint = cell;
     }
     std::fwrite(out.data(), 1, out.size(), stdout);
     return 0;
