@@ -5,8 +5,9 @@
 // hexahedra, pyramids, wedges and tetrahedra (1,029,600 cells at n = 60), carrying a linear
 // velocity field; our MeshFlowField on it; 65,536 random points in the cube (std::mt19937_64
 // rng(1)). ICETRAJ_MESH_BENCH_CELLS=tetrahedra (hexahedra, wedges, pyramids) cuts every block the
-// same way instead. Also the per-query counters and the cold-BVH benchmark body both run.
+// same way instead. Also the per-query counters and the cold-BVH benchmark bodies both run.
 #include <benchmark/benchmark.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <chrono>
@@ -124,6 +125,34 @@ inline void coldBvhQueries(benchmark::State& st, const BlockMeshFixture& f) {
   st.counters["misses"] = double(miss);
   st.counters["build_mesh_s"] = f.build_mesh_s;
   st.counters["build_bvh_s"] = f.build_bvh_s;
+  memoryCounters(st, f);
+}
+
+/// (b') All the fixture's points located and interpolated at once, MeshFlowField::sampleScattered
+/// (in the points' Morton order), on Arg(0) OpenMP threads: ns per point (wall).
+inline void coldBvhMany(benchmark::State& st, const BlockMeshFixture& f) {
+  const std::size_t n = f.points.size();
+  std::vector<double> x(n), y(n), z(n), u(n), v(n), w(n);
+  std::vector<std::uint8_t> flag(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = f.points[i][0], y[i] = f.points[i][1], z[i] = f.points[i][2];
+  kernel::FlowQuery q;
+  q.n = n;
+  q.x = x.data(), q.y = y.data(), q.z = z.data();
+  q.u = u.data(), q.v = v.data(), q.w = w.data(), q.flag = flag.data();
+  const int threads_before = omp_get_max_threads();
+  omp_set_num_threads(int(st.range(0)));
+  double queries = 0;
+  for (auto _ : st) {
+    f.flow->sampleScattered(q);
+    benchmark::DoNotOptimize(u.data());
+    queries += double(n);
+  }
+  omp_set_num_threads(threads_before);
+  std::int64_t miss = 0;
+  for (std::uint8_t fl : flag) miss += fl != kernel::kFlowOk;
+  perQuery(st, queries);
+  st.counters["misses"] = double(miss);
+  st.counters["threads"] = double(st.range(0));
   memoryCounters(st, f);
 }
 

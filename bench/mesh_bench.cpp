@@ -116,6 +116,11 @@ void BM_WalkTrajectories(benchmark::State& st) {
 // (b) Cold BVH queries at random points, then the interpolation.
 void BM_ColdBvh(benchmark::State& st) { icetraj::bench::coldBvhQueries(st, fixture()); }
 
+// (b') The same points located and interpolated all at once (MeshFlowField::sampleScattered: in
+// their Morton order), on Arg threads: what a caller with many points and no hints (a probe, a field transfer, the first
+// location of a batch) gets. Per point and wall time, so Arg 2 is throughput on two threads.
+void BM_ColdBvhMany(benchmark::State& st) { icetraj::bench::coldBvhMany(st, fixture()); }
+
 // The BVH traversal alone (rtcPointQuery with a callback that only counts the cells whose boxes
 // hold the point) at the same points: the part of (b) that Embree's traversal costs, and the cells
 // it leaves to test per query.
@@ -266,6 +271,7 @@ BENCHMARK(BM_WalkTrajectories)
     ->ArgNames({"step_pct", "stream", "cache"})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ColdBvh)->Arg(0)->Arg(1);
+BENCHMARK(BM_ColdBvhMany)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BvhTraversalOnly);
 BENCHMARK(BM_MemoryLatency)->Arg(1)->Arg(4)->Arg(16)->Arg(256);
 BENCHMARK(BM_BruteForce)->Unit(benchmark::kMillisecond);

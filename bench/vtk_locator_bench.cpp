@@ -6,6 +6,9 @@
 //   BM_VtkFindCell    vtkStaticCellLocator::FindCell(x, tol2, vtkGenericCell*, pcoords, weights)
 //                     with a caller-owned vtkGenericCell (cell bounds are cached by the static
 //                     locator), then the node velocity interpolated with the returned weights,
+//   BM_VtkFindCellMortonOrder  the same, the points taken in their Morton order,
+//   BM_OursScattered  MeshFlowField::sampleScattered: all points at once, located in their Morton
+//                     order (Arg 1: one thread, the peer of the row above; Arg 2: two),
 //   BM_OursColdBvh    CellLocator::findBvh, rtcPointQuery (Arg 0) / zero-length ray (Arg 1), as
 //                     mesh_bench's BM_ColdBvh,
 //   BM_OursWalk       the walk from a hint: the cell of the point a quarter cell back along a
@@ -52,6 +55,7 @@
 
 #include "bench/block_mesh_fixture.hpp"
 #include "mesh/cell_locator.hpp"
+#include "mesh/detail/morton.hpp"
 #include "mesh/mesh_flow.hpp"
 
 namespace ik = icetraj::kernel;
@@ -227,6 +231,36 @@ void BM_VtkFindCell(benchmark::State& st) {
   vtkCounters(st);
 }
 
+// VTK given the points in their Morton order (the order our sampleScattered locates them in), one
+// thread: the peer of BM_OursScattered/1.
+void BM_VtkFindCellMortonOrder(benchmark::State& st) {
+  const Fixture& f = fixture();
+  const std::size_t np = f.points.size();
+  std::vector<double> x(np), y(np), z(np);
+  for (std::size_t i = 0; i < np; ++i) x[i] = f.points[i][0], y[i] = f.points[i][1], z[i] = f.points[i][2];
+  const im::Vec3 lo = f.mesh->lower(), hi = f.mesh->upper();
+  const double span[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+  const std::vector<std::size_t> order = im::detail::mortonOrder(np, x.data(), y.data(), z.data(), lo.data(), span, 3);
+  vtkNew<vtkGenericCell> gc;
+  double sum = 0, queries = 0;
+  std::int64_t miss = 0;
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const VtkHit h = vtkLocate(f, f.points[order[i++ & (np - 1)]], gc);
+    miss += h.cell < 0;
+    sum += h.u[0] + h.u[1] + h.u[2];
+    queries += 1;
+  }
+  benchmark::DoNotOptimize(sum);
+  perQuery(st, queries);
+  st.counters["misses"] = double(miss);
+  vtkCounters(st);
+}
+
+// Ours: all the points at once, MeshFlowField::sampleScattered (Morton order), on Arg threads
+// (mesh_bench's BM_ColdBvhMany).
+void BM_OursScattered(benchmark::State& st) { icetraj::bench::coldBvhMany(st, fixture()); }
+
 // Ours: cold BVH queries at the same points, then the interpolation (mesh_bench's BM_ColdBvh).
 void BM_OursColdBvh(benchmark::State& st) { icetraj::bench::coldBvhQueries(st, fixture()); }
 
@@ -355,7 +389,9 @@ void BM_Agreement(benchmark::State& st) {
 }  // namespace
 
 BENCHMARK(BM_VtkFindCell);
+BENCHMARK(BM_VtkFindCellMortonOrder);
 BENCHMARK(BM_OursColdBvh)->Arg(0)->Arg(1);
+BENCHMARK(BM_OursScattered)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OursWalk)->Arg(0)->Arg(1);
 BENCHMARK(BM_Agreement)->Iterations(1)->Unit(benchmark::kMillisecond);
 
