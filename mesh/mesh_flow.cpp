@@ -80,15 +80,6 @@ void MeshFlowField::init() {
   }
 }
 
-namespace {
-/// No face of cell c is on the hull.
-bool interiorCell(const UnstructuredMesh& m, std::int32_t c) {
-  for (int f = 0; f < m.faceCount(c); ++f)
-    if (UnstructuredMesh::isBoundary(m.neighbour(c, f))) return false;
-  return true;
-}
-
-}  // namespace
 
 std::size_t MeshFlowField::laneCacheColumns() const {
   return mesh_->dimension() == 3 ? detail::lane_cache::columns(mesh_->hasDensity() ? 4 : 3) : 0;
@@ -137,6 +128,15 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
   bool keep_start[kMaxPending];
   int n_pending = 0;
   auto flush = [&] {
+    // The node records of the cells the lanes start in, fetched for all of them before any is
+    // tested (their node slots were asked for when the lanes were deferred): the misses overlap.
+    const double* rec = m.nodeRecords();
+    for (int k = 0; k < n_pending; ++k) {
+      if (from[k] < 0 || from[k] >= m.cellCount()) continue;
+      const std::int32_t* nd = m.cellNodeSlots(from[k]);
+      for (int j = 0; j < UnstructuredMesh::kMaxCellNodes; ++j)
+        __builtin_prefetch(rec + UnstructuredMesh::kRecord * std::ptrdiff_t(nd[j]));
+    }
     double px[kMaxPending], py[kMaxPending], pz[kMaxPending], sx[3][kMaxPending];
     for (int k = 0; k < n_pending; ++k) {
       const std::uint32_t i = pending[k];
@@ -160,6 +160,10 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
   };
   auto defer = [&](std::size_t i, std::int32_t c, bool start) {
     if (n_pending == kMaxPending) flush();
+    if (c >= 0 && c < m.cellCount()) {  // (what the search reads first, asked for now)
+      __builtin_prefetch(m.cellNodeSlots(c));
+      __builtin_prefetch(m.types() + c);
+    }
     pending[n_pending] = static_cast<std::uint32_t>(i), from[n_pending] = c, keep_start[n_pending++] = start;
   };
   for (std::size_t i = 0; i < q.n; i += kPack) {
@@ -285,7 +289,7 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
         continue;
       }
       const std::int32_t c = q.cell[il];
-      if (converged[l] && violation[l] > elements::kInsideTol && interiorCell(m, c)) {
+      if (converged[l] && violation[l] > elements::kInsideTol && block[kPack * lc::kInterior + l] != 0) {
         // Just outside an interior cell (converged, or affine and near: a small step of a
         // trajectory): the walk goes
         // on from the neighbour across the violated parametric face, without testing this cell
@@ -293,10 +297,11 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
         // beyond instead; inside the mesh either walk ends in the cell that holds the point. Next
         // to the hull, where the face decides between a wall hit and the far field, the locator
         // decides from the cell itself, exactly as without the cache.)
+        // (the cell's type and neighbours from the cache entry: no mesh data read)
         const double x3[3] = {X[0][l], X[1][l], X[2][l]};
         int face;
-        elements::violation(m.cellType(c), x3, &face);
-        defer(il, m.neighbour(c, face), false);
+        elements::violation(detail::cellTypeOfKind(int(M.kind[l])), x3, &face);
+        defer(il, std::int32_t(block[kPack * (lc::kNeighbours + face) + l]), false);
         continue;
       }
       defer(il, c, true);

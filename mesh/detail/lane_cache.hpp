@@ -46,7 +46,12 @@ constexpr int kJinv = 33;    // the inverse Jacobian of Newton's last step there
 // kJinv holds its inverse (cofactors, exact to round-off), kXiLast 0 and kPLast X0 for good, so
 // that the predictor above is the answer, xi = J^-1 (p - X0), with no Newton.
 constexpr int kAffine = 42;
-constexpr int kField = 43;   // F[c][j] at kField + 8 c + j, c = u, v, w (, rho), j = 0 constant, 1..7 as A
+// The cell's walk data, so that a lane leaving it reads no mesh data to know where it goes: 1 when
+// no face of the cell is on the hull, and its face neighbours (UnstructuredMesh::neighbour(c, f),
+// f below the type's face count; 0 past it).
+constexpr int kInterior = 43;
+constexpr int kNeighbours = 44;  // 6 columns
+constexpr int kField = 50;   // F[c][j] at kField + 8 c + j, c = u, v, w (, rho), j = 0 constant, 1..7 as A
 /// The key of cell c's entry filled by a field with tag (1 .. 2^21, from FlowField::id): one
 /// exact double per (field, cell), so that a cache another field filled on the same mesh (two
 /// solutions on one grid sharing a caller's FlowQuery::cache) is never read as this one's.
@@ -57,6 +62,12 @@ inline double keyOf(double tag, std::int32_t c) { return tag + double(c) + 1; }
 constexpr std::size_t columns(int components) { return std::size_t(kField + 8 * components); }
 }  // namespace lane_cache
 static_assert(kernel::kFlowCacheBlock == std::size_t(kPack), "a cache block is one vector of lanes");
+
+/// The cell type of a cache kind (laneCacheKind's inverse).
+inline CellType cellTypeOfKind(int kind) {
+  static constexpr CellType kTypes[4] = {CellType::Hexahedron, CellType::Wedge, CellType::Pyramid, CellType::Tetra};
+  return kTypes[kind];
+}
 
 /// The cache kind of a cell type, or -1 (2D cells, lines: not cached).
 inline int laneCacheKind(CellType t) {
@@ -155,6 +166,14 @@ inline void fillLaneCache(const UnstructuredMesh& m, double tag, std::int32_t c,
       }
     }
   }
+  bool interior = true;
+  const int faces = m.faceCount(c);
+  for (int f = 0; f < 6; ++f) {
+    const std::int32_t nb = f < faces ? m.neighbour(c, f) : 0;
+    interior = interior && !UnstructuredMesh::isBoundary(nb);
+    col(kNeighbours + f) = nb;
+  }
+  col(kInterior) = interior ? 1 : 0;
   for (int ci = 0; ci < components; ++ci) {
     double mono[8];
     monomials(kind, v[3 + ci], mono);

@@ -529,3 +529,42 @@ TEST(LaneCache, AMovedLaneKeepsItsCacheEntry) {
 
 }  // namespace
 }  // namespace icetraj::mesh
+
+namespace icetraj::mesh {
+namespace {
+
+// A lane leaving its cell is sent to the neighbour its entry names (kNeighbours, kInterior), with
+// no mesh data read: the entry must be the mesh's adjacency, for every cell of a mixed mesh, the
+// hull cells included. (A wrong neighbour would not change an answer, the walk going on from
+// there, only the hops: this checks the entry itself.)
+TEST(LaneCache, AnEntryHoldsItsCellsNeighbours) {
+  BlockSpec s;
+  s.nx = s.ny = s.nz = 5;
+  s.jitter = 0.1;
+  RawMesh raw = blockMesh(s);
+  const double a[3] = {1, 2, 3}, g[3][3] = {};
+  addLinearField(raw, "U", 3, a, g, false);
+  const UnstructuredMesh m = buildMesh(raw);
+  const double tag = lc::fieldTag(1);
+  std::vector<double> block(4 * lc::columns(3));
+  int interior = 0, hull = 0;
+  for (std::int32_t c = 0; c < m.cellCount(); ++c) {
+    const int kind = md::laneCacheKind(m.cellType(c));
+    ASSERT_GE(kind, 0);
+    EXPECT_EQ(md::cellTypeOfKind(kind), m.cellType(c));
+    const int l = c % 4;
+    md::fillLaneCache(m, tag, c, kind, 3, block.data(), l);
+    bool on_hull = false;
+    for (int f = 0; f < m.faceCount(c); ++f) {
+      EXPECT_EQ(block[4 * (lc::kNeighbours + f) + l], double(m.neighbour(c, f))) << c << " " << f;
+      on_hull = on_hull || UnstructuredMesh::isBoundary(m.neighbour(c, f));
+    }
+    EXPECT_EQ(block[4 * lc::kInterior + l], on_hull ? 0.0 : 1.0) << c;
+    (on_hull ? hull : interior) += 1;
+  }
+  EXPECT_GT(interior, 100);
+  EXPECT_GT(hull, 100);
+}
+
+}  // namespace
+}  // namespace icetraj::mesh
