@@ -194,6 +194,7 @@ struct CachedMap4 {
   const double* block;  // the cache block: the map coefficients are read from it where used
   V4 X0[3], kind, size, c, k;
   B4 is_hex, is_wedge, is_pyramid;
+  bool any_pyramid;  // else 1 / (1 - k t) is exactly 1: no division
 
   explicit CachedMap4(const double* cache_block) : block(cache_block) {
     using namespace lane_cache;
@@ -203,13 +204,14 @@ struct CachedMap4 {
     is_hex = kind == 0, is_wedge = kind == 1, is_pyramid = kind == 2;
     c = is_pyramid ? splat4(0.5) : V4{};
     k = is_pyramid ? splat4(1) : V4{};
+    any_pyramid = any4(is_pyramid);
   }
   /// The coefficient of monomial j (0..6 after the constant) in coordinate i.
   V4 A(int j, int i) const { return load4(block + kPack * (lane_cache::kMap + 3 * j + i)); }
   /// x(xi) - X0 and the Jacobian J[i][j] = dx_i / dxi_j.
   void eval(const V4* xi, V4* x, V4 (*J)[3]) const {
     const V4 t = xi[2], a = xi[0] - c * t, b = xi[1] - c * t;
-    const V4 iq = 1.0 / (1 - k * t);
+    const V4 iq = any_pyramid ? 1.0 / (1 - k * t) : splat4(1);
     const V4 aq = a * iq, bq = b * iq, g = a * bq, ab = a * b, at = a * t, bt = b * t;
     const V4 gt = g * iq * k;  // dg/dt at fixed a, b
     for (int i = 0; i < 3; ++i) {
@@ -239,7 +241,7 @@ struct CachedMap4 {
   void monomialsAt(const V4* xi, V4* u) const {
     const V4 t = xi[2], a = xi[0] - c * t, b = xi[1] - c * t;
     const V4 ab = a * b;
-    u[0] = a, u[1] = b, u[2] = t, u[3] = ab / (1 - k * t), u[4] = a * t, u[5] = b * t, u[6] = ab * t;
+    u[0] = a, u[1] = b, u[2] = t, u[3] = any_pyramid ? ab / (1 - k * t) : ab, u[4] = a * t, u[5] = b * t, u[6] = ab * t;
   }
 };
 
