@@ -1319,7 +1319,15 @@ Case parseImpl(const std::string& text, const std::string& filename, bool check_
   ctx.dir = std::filesystem::path(filename).parent_path();
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    // Every document of the stream: a second one (after ---) would otherwise be dropped unseen,
+    // e.g. two cases pasted into one file, or a stray --- in the middle of one.
+    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    if (!docs.empty()) root = docs[0];
+    for (std::size_t d = 1; d < docs.size(); ++d)
+      if (docs[d] && !docs[d].IsNull()) {
+        const int line = docs[d].Mark().line >= 0 ? docs[d].Mark().line + 1 : 0;
+        fail(ctx, "", line, "a second YAML document begins here (after a --- line): a case file holds one case; remove the --- or split the file");
+      }
   } catch (const YAML::Exception& e) {
     throw InputError("invalid YAML: " + e.msg + " (" + SourceLoc{filename, e.mark.line >= 0 ? e.mark.line + 1 : 0, 0}.str() +
                      ")");
