@@ -334,11 +334,16 @@ void SamplesCsvWriter::write(std::span<const SampleResult> chunk) {
   if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0)
     throw Error(path_.string() + ": write failed: " + errnoText());
   rows_ = next;
+  const auto now = std::chrono::steady_clock::now();
+  if (std::chrono::duration<double>(now - last_sync_).count() >= kSyncSeconds) {
+    if (::fdatasync(::fileno(file_)) != 0) throw Error(path_.string() + ": sync to disk failed: " + errnoText());
+    last_sync_ = now;
+  }
 }
 
 void SamplesCsvWriter::close() {
   if (!file_) return;
-  const bool ok = std::fflush(file_) == 0;
+  const bool ok = std::fflush(file_) == 0 && ::fdatasync(::fileno(file_)) == 0;
   const bool closed = std::fclose(file_) == 0;
   file_ = nullptr;
   if (!ok || !closed) throw Error(path_.string() + ": close failed: " + errnoText());

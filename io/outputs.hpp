@@ -2,6 +2,7 @@
 // Output writers of a campaign (CASES.md "Outputs", the user-facing contract): samples.csv,
 // summary.json, footprint.csv and trajectories/ (CSV per sample and one VTK .vtp file).
 // Numbers are printed with "%.17g" so that runs compare byte for byte and values round-trip.
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -54,10 +55,13 @@ class SamplesCsvWriter {
   SamplesCsvWriter& operator=(SamplesCsvWriter&& o) noexcept;
 
   /// Appends one chunk of consecutive samples (r.sample must equal rows(), rows()+1, ...), then
-  /// flushes. Throws icetraj::Error on a write failure or a row of the wrong shape.
+  /// flushes (the rows survive the process being killed), and at most every kSyncSeconds syncs
+  /// the file to the disk (they survive a crash of the machine, or its power, too; close() syncs
+  /// as well). Throws icetraj::Error on a write failure or a row of the wrong shape.
   void write(std::span<const SampleResult> chunk);
   void write(const SampleResult& r) { write(std::span<const SampleResult>(&r, 1)); }
-  /// Flushes and closes (the destructor does it too, without throwing).
+  static constexpr double kSyncSeconds = 10;
+  /// Flushes, syncs and closes (the destructor flushes and closes too, without throwing).
   void close();
 
   /// Rows in the file: the next sample number to write.
@@ -72,6 +76,7 @@ class SamplesCsvWriter {
   std::vector<std::string> varied_keys_, target_names_;
   std::FILE* file_ = nullptr;
   std::int64_t rows_ = 0;
+  std::chrono::steady_clock::time_point last_sync_ = std::chrono::steady_clock::now();
 };
 
 /// The header line of samples.csv (no newline).
