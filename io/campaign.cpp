@@ -1299,6 +1299,8 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
       if (writer) {
         ck.samples_done = w;
         ck.complete = w >= limit.load();
+        // (a checkpoint that says complete must not outlive the rows it counts: synced first)
+        if (ck.complete) writer->sync();
         ck.stopped_early = res.stopped_early;
         writeFileAtomic(checkpoint_path, checkpointJson(ck));
       }

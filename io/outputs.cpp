@@ -1,6 +1,7 @@
 #include "io/outputs.hpp"
 
 #include <charconv>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -272,6 +273,14 @@ SamplesCsvWriter::SamplesCsvWriter(const fs::path& path, std::vector<std::string
     const std::string line = header + "\n";
     if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fflush(file_) != 0)
       throw Error(path_.string() + ": write failed: " + errnoText());
+    // A new file: its folder's entry synced too, so that a crash of the machine cannot lose the
+    // file itself (its rows are synced as they are written, see write()).
+    const fs::path dir = path_.has_parent_path() ? path_.parent_path() : fs::path(".");
+    const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+    if (fd >= 0) {
+      ::fsync(fd);  // (best effort: some file systems refuse to sync a folder)
+      ::close(fd);
+    }
   }
 }
 
@@ -301,7 +310,8 @@ SamplesCsvWriter::SamplesCsvWriter(SamplesCsvWriter&& o) noexcept
       varied_keys_(std::move(o.varied_keys_)),
       target_names_(std::move(o.target_names_)),
       file_(std::exchange(o.file_, nullptr)),
-      rows_(o.rows_) {}
+      rows_(o.rows_),
+      last_sync_(o.last_sync_) {}
 
 SamplesCsvWriter& SamplesCsvWriter::operator=(SamplesCsvWriter&& o) noexcept {
   if (this != &o) {
@@ -311,6 +321,7 @@ SamplesCsvWriter& SamplesCsvWriter::operator=(SamplesCsvWriter&& o) noexcept {
     target_names_ = std::move(o.target_names_);
     file_ = std::exchange(o.file_, nullptr);
     rows_ = o.rows_;
+    last_sync_ = o.last_sync_;
   }
   return *this;
 }
@@ -334,11 +345,14 @@ void SamplesCsvWriter::write(std::span<const SampleResult> chunk) {
   if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0)
     throw Error(path_.string() + ": write failed: " + errnoText());
   rows_ = next;
-  const auto now = std::chrono::steady_clock::now();
-  if (std::chrono::duration<double>(now - last_sync_).count() >= kSyncSeconds) {
-    if (::fdatasync(::fileno(file_)) != 0) throw Error(path_.string() + ": sync to disk failed: " + errnoText());
-    last_sync_ = now;
-  }
+  if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_sync_).count() >= kSyncSeconds) sync();
+}
+
+void SamplesCsvWriter::sync() {
+  if (!file_) return;
+  if (std::fflush(file_) != 0 || ::fdatasync(::fileno(file_)) != 0)
+    throw Error(path_.string() + ": sync to disk failed: " + errnoText());
+  last_sync_ = std::chrono::steady_clock::now();
 }
 
 void SamplesCsvWriter::close() {

@@ -61,6 +61,8 @@ class SamplesCsvWriter {
   void write(std::span<const SampleResult> chunk);
   void write(const SampleResult& r) { write(std::span<const SampleResult>(&r, 1)); }
   static constexpr double kSyncSeconds = 10;
+  /// Flushes and syncs the rows written so far to the disk now.
+  void sync();
   /// Flushes, syncs and closes (the destructor flushes and closes too, without throwing).
   void close();
 

@@ -581,21 +581,15 @@ void CellLocator::findBatch(std::size_t n, const double* x, const double* y, con
 
 void CellLocator::findMany(std::size_t n, const double* x, const double* y, const double* z, Location* out) const {
   const UnstructuredMesh& m = *impl_->mesh;
-  // A few points: no order to gain (and nothing to sort).
-  constexpr std::size_t kSortFrom = 256;
-  if (n < kSortFrom) {
-    for (std::size_t i = 0; i < n; ++i) out[i] = find({x[i], y[i], z[i]});
-    return;
-  }
   const Vec3 lo = m.lower(), hi = m.upper();
-  const double span[3] = {std::max(hi[0] - lo[0], 1e-300), std::max(hi[1] - lo[1], 1e-300),
-                          std::max(hi[2] - lo[2], 1e-300)};
-  const std::vector<std::size_t> order = detail::mortonOrder(n, x, y, z, lo.data(), span, m.dimension());
+  const std::vector<std::size_t> order = detail::localityOrder(n, x, y, z, lo.data(), hi.data(), m.dimension());
   const std::int64_t count = std::int64_t(n);
-  // Each thread a contiguous run of the order: its queries stay close to each other. (An
-  // exception must not leave an OpenMP region: the first is kept and rethrown.)
+  // Runs of 64 of that order handed to the threads as they come free: the queries of a run stay
+  // close to each other, and a thread that meets the costly points (outside the mesh: a nearest-
+  // cell search and a walk) does not hold the others up. (An exception must not leave an OpenMP
+  // region: the first is kept and rethrown.)
   std::exception_ptr error;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 64) if (count >= std::int64_t(detail::kMortonSortFrom))
   for (std::int64_t k = 0; k < count; ++k) {
     const std::size_t i = order[std::size_t(k)];
     try {

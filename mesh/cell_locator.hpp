@@ -93,8 +93,9 @@ class CellLocator {
    * for every i. Faster than find() point by point in the caller's order when the points are
    * scattered over a mesh larger than the caches: they are located in the Morton order of their
    * positions in the mesh's box, so that consecutive queries share the BVH's nodes, the cells and
-   * their nodes in cache (bench/mesh_bench.cpp BM_ColdBvhMany: about half the time per point of
-   * BM_ColdBvh on the 1M-cell benchmark mesh), on OpenMP threads, each taking a run of that order.
+   * their nodes in cache (about half the time per point of BM_ColdBvh on the 1M-cell benchmark
+   * mesh: bench/mesh_bench.cpp BM_ColdBvhMany, which times MeshFlowField::sampleScattered, located
+   * the same way), on OpenMP threads, each taking runs of that order.
    * For points along a line or a traverse, find() with the previous point's cell as the hint
    * (a few hops each) is faster still.
    */

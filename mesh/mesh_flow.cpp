@@ -354,23 +354,15 @@ void MeshFlowField::store(const FlowQuery& q, std::size_t i, const Location& L, 
 
 void MeshFlowField::sampleScattered(const FlowQuery& q) const {
   const UnstructuredMesh& m = *mesh_;
-  std::vector<std::size_t> order;
-  constexpr std::size_t kSortFrom = 256;  // fewer: no order to gain
-  if (q.n >= kSortFrom) {
-    const Vec3 lo = m.lower(), hi = m.upper();
-    const double span[3] = {std::max(hi[0] - lo[0], 1e-300), std::max(hi[1] - lo[1], 1e-300),
-                            std::max(hi[2] - lo[2], 1e-300)};
-    order = detail::mortonOrder(q.n, q.x, q.y, q.z, lo.data(), span, m.dimension());
-  } else {
-    order.resize(q.n);
-    for (std::size_t i = 0; i < q.n; ++i) order[i] = i;
-  }
-  // Runs of kChunk points of that order, each gathered, sampled with no hints and scattered back.
+  const Vec3 lo = m.lower(), hi = m.upper();
+  const std::vector<std::size_t> order = detail::localityOrder(q.n, q.x, q.y, q.z, lo.data(), hi.data(), m.dimension());
+  // Runs of kChunk points of that order, each gathered, sampled with no hints and scattered back,
+  // handed to the threads as they come free (points outside the mesh cost far more).
   constexpr std::size_t kChunk = 64;
   const std::int64_t chunks = std::int64_t((q.n + kChunk - 1) / kChunk);
   const bool rho_out = q.rho && m.hasDensity();
   std::exception_ptr error;  // (an exception must not leave the OpenMP region)
-#pragma omp parallel for schedule(static) if (chunks > 4)
+#pragma omp parallel for schedule(dynamic) if (chunks > 4)
   for (std::int64_t c = 0; c < chunks; ++c) {
     const std::size_t k0 = std::size_t(c) * kChunk, k1 = std::min(q.n, k0 + kChunk);
     double x[kChunk], y[kChunk], z[kChunk], u[kChunk], v[kChunk], w[kChunk], rho[kChunk];

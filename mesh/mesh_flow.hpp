@@ -61,8 +61,9 @@ class MeshFlowField final : public kernel::FlowField {
    * lane the answer sample() gives that point alone with no hint (cell -1), bit for bit, whatever
    * the other points; q.cell (optional) is output only, q.xi and q.cache are ignored. The points
    * are located and interpolated in their Morton order in the mesh's box, so that consecutive ones
-   * share the BVH's nodes, cells and node records in cache (CellLocator::findMany), on OpenMP
-   * threads, each taking a run of that order.
+   * share the BVH's nodes, cells and node records in cache (the order CellLocator::findMany
+   * takes), on OpenMP threads, each taking runs of that order. The points need not be finite
+   * (NaN: outside). For a 2D mesh z is read but ignored, as by sample().
    */
   void sampleScattered(const kernel::FlowQuery& q) const;
   /// The velocity sample() would give at p (flag and cell out when given).

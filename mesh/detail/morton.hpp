@@ -51,4 +51,22 @@ inline std::vector<std::size_t> mortonOrder(std::size_t n, const double* x, cons
   return order;
 }
 
+/// Below this many points a caller's own order is kept (nothing to gain from sorting).
+constexpr std::size_t kMortonSortFrom = 256;
+
+/// mortonOrder in the box [lo, hi] (a flat side counted 1e-300 wide), or 0 .. n-1 in turn when n
+/// is below kMortonSortFrom: the order CellLocator::findMany and MeshFlowField::sampleScattered
+/// take points in.
+inline std::vector<std::size_t> localityOrder(std::size_t n, const double* x, const double* y, const double* z,
+                                              const double* lo, const double* hi, int dim) {
+  if (n < kMortonSortFrom) {
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    return order;
+  }
+  const double span[3] = {std::max(hi[0] - lo[0], 1e-300), std::max(hi[1] - lo[1], 1e-300),
+                          std::max(hi[2] - lo[2], 1e-300)};
+  return mortonOrder(n, x, y, z, lo, span, dim);
+}
+
 }  // namespace icetraj::mesh::detail

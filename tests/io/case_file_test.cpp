@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -313,6 +315,19 @@ TEST(CaseFile, MinimalCaseTakesDefaults) {
   EXPECT_TRUE(c.output.footprint_bins.empty());
   // Empty sections (everything below them commented out) are allowed.
   EXPECT_NO_THROW(parseCase(std::string(kMinimal) + "stop:\n  # plane: {axis: x, at: 1}\ntargets:\nschema: 1\n", "t.yaml"));
+}
+
+// One case per file: a second YAML document is refused with its line; what only ends the first
+// (a trailing --- or ...), a second holding only comments or ~, and a UTF-8 byte-order mark are not.
+TEST(CaseFile, OneYamlDocumentPerFile) {
+  const std::string m = kMinimal;
+  const int lines = int(std::count(m.begin(), m.end(), '\n'));
+  const std::string second = errorOf(m + "---\nmodel: 6dof\n");
+  EXPECT_NE(second.find("a second YAML document"), std::string::npos) << second;
+  EXPECT_NE(second.find("t.yaml:" + std::to_string(lines + 2)), std::string::npos) << second;
+  for (const std::string& ok : {m + "---\n", m + "...\n", m + "---\n# nothing more\n", m + "---\n~\n",
+                                "\xEF\xBB\xBF" + m})
+    EXPECT_NO_THROW(parseCase(ok, "t.yaml")) << ok;
 }
 
 TEST(CaseFile, SourceLocStr) {

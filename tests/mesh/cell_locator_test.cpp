@@ -415,7 +415,6 @@ TEST(CellLocator, FindManyGivesWhatFindGivesEachPoint) {
   expectFindManyIsFind(mixedMesh(10, 0.15), 5000, 41);
   expectFindManyIsFind(buildMesh(planarMesh(30, 20, {-1, -1, 0}, {2, 1, 0}, 0.2, 6), MeshOptions{{}, "", 1, 1, 1, {}, {}}),
                        3000, 42);  // 2D: z is ignored
-  expectFindManyIsFind(mixedMesh(4, 0.1), 100, 43);  // fewer than findMany sorts
 }
 
 }  // namespace

@@ -174,6 +174,46 @@ TEST(MeshFlow, ScatteredPointsGetWhatEachGetsAloneWithoutAHint) {
   }
 }
 
+// sampleScattered with what a query may leave out (no active, flag or cell arrays), a mesh with no
+// density (q.rho then untouched), a NaN point, and a 2D mesh.
+TEST(MeshFlow, ScatteredPointsWithOptionalArraysLeftOutAndIn2D) {
+  BlockSpec s;
+  s.nx = s.ny = s.nz = 6;
+  s.jitter = 0.15;
+  RawMesh raw3 = blockMesh(s);
+  addLinearField(raw3, "U", 3, kA, kG, false);
+  RawMesh raw2 = planarMesh(20, 10, {0, 0, 0}, {2, 1, 0}, 0.2, 3);
+  addLinearField(raw2, "U", 3, kA, kG, false);
+  for (const RawMesh* raw : {&raw3, &raw2}) {
+    const MeshFlowField flow(buildMesh(*raw));
+    ASSERT_FALSE(flow.hasDensity());
+    std::vector<Vec3> pts;
+    for (int i = 0; i < 1000; ++i)
+      pts.push_back({-0.05 + 2.1 * std::fmod(0.37 * i, 1.0), -0.05 + 1.1 * std::fmod(0.61 * i, 1.0),
+                     -0.05 + 1.1 * std::fmod(0.83 * i, 1.0)});
+    pts[7] = {std::nan(""), 0.5, 0.5};
+    Batch b(pts);
+    ik::FlowQuery q = b.query();
+    q.active = nullptr, q.flag = nullptr, q.cell = nullptr;
+    flow.sampleScattered(q);
+    int inside = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      EXPECT_EQ(b.rho[i], -99.0) << i;  // no density: not written
+      std::uint8_t flag;
+      const Vec3 v = flow.velocityAt(pts[i], -1, &flag);
+      EXPECT_EQ(v[0], b.u[i]) << i;
+      EXPECT_EQ(v[1], b.v[i]) << i;
+      EXPECT_EQ(v[2], b.w[i]) << i;
+      inside += flag == ik::kFlowOk;
+      if (flag == ik::kFlowOk) {
+        EXPECT_NEAR(b.u[i], exactU(pts[i])[0] - (raw == &raw2 ? kG[0][2] * pts[i][2] : 0), 1e-9) << i;
+      }
+    }
+    EXPECT_GT(inside, 300);
+    EXPECT_EQ(b.u[7], 0.0);  // the NaN point: outside (velocity 0)
+  }
+}
+
 TEST(MeshFlow, FreestreamPolicyOutsideButWallsStillImpact) {
   MeshFlowOptions o;
   o.outside = OutsidePolicy::Freestream;
