@@ -1313,21 +1313,63 @@ void parseOutput(const Ctx& ctx, const Val& v, Case& c) {
   if (const Val* p = m.find("plots")) o.plots = readBool(ctx, *p);
 }
 
+/// The line (1-based) of the --- marker that starts a second non-empty YAML document in text, or
+/// 0. A marker (---, or ... ending a document) is one at the start of a line followed by a blank
+/// or the line's end: YAML forbids either there inside a scalar. The first document may begin
+/// with a marker (after %directives); a later document (after ---, or content after a ...) is
+/// empty when it holds only blank lines, comments and ~; content after a ... is reported at its
+/// own line.
+int secondDocumentLine(const std::string& text) {
+  auto marker = [](std::string_view l, std::string_view m) {
+    return l.substr(0, 3) == m && (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
+  };
+  auto empty = [](std::string_view l) {  // blank, a comment, or ~ (null)
+    const std::size_t b = l.find_first_not_of(" \t\r");
+    if (b == std::string_view::npos || l[b] == '#') return true;
+    const std::size_t e = l.find_last_not_of(" \t\r");
+    return l.substr(b, e - b + 1) == "~";
+  };
+  bool content = false;  // the first document has begun (content, or a --- marker)
+  int second = 0;        // the line of the marker after it, while its document is still empty
+  int ended = 0;         // the line of a ... that ended the first document
+  int line = 0;
+  for (std::size_t pos = 0; pos <= text.size(); ++line) {
+    std::size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) nl = text.size();
+    std::string_view l(text.data() + pos, nl - pos);
+    pos = nl + 1;
+    if (line == 0 && l.substr(0, 3) == "\xEF\xBB\xBF") l.remove_prefix(3);  // a byte-order mark
+    if (marker(l, "---")) {
+      if (content && second == 0) second = line + 1;
+      content = true;
+      l.remove_prefix(3);  // (content may follow on the marker's line)
+    } else if (marker(l, "...")) {
+      if (content && second == 0) ended = line + 1;  // content after it is a document of its own
+      continue;
+    } else if (!content && !l.empty() && l[0] == '%') {
+      continue;  // a directive
+    }
+    if (empty(l)) continue;
+    if (second > 0) return second;
+    if (ended > 0) return line + 1;
+    content = true;
+  }
+  return 0;
+}
+
 Case parseImpl(const std::string& text, const std::string& filename, bool check_files) {
   Ctx ctx;
   ctx.file = filename;
   ctx.dir = std::filesystem::path(filename).parent_path();
   YAML::Node root;
+  // One case per file: a second document (after a --- line) would be dropped unseen by Load,
+  // which reads the first (two cases pasted into one file, a stray --- inside one). Found by
+  // scanning the lines, not with YAML::LoadAll, which loops forever on some malformed files
+  // (yaml-cpp 0.7; found by fuzz_case).
+  if (const int second = secondDocumentLine(text); second > 0)
+    fail(ctx, "", second, "a second YAML document begins here: a case file holds one case; remove the --- line or split the file");
   try {
-    // Every document of the stream: a second one (after ---) would otherwise be dropped unseen,
-    // e.g. two cases pasted into one file, or a stray --- in the middle of one.
-    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (!docs.empty()) root = docs[0];
-    for (std::size_t d = 1; d < docs.size(); ++d)
-      if (docs[d] && !docs[d].IsNull()) {
-        const int line = docs[d].Mark().line >= 0 ? docs[d].Mark().line + 1 : 0;
-        fail(ctx, "", line, "a second YAML document begins here (after a --- line): a case file holds one case; remove the --- or split the file");
-      }
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw InputError("invalid YAML: " + e.msg + " (" + SourceLoc{filename, e.mark.line >= 0 ? e.mark.line + 1 : 0, 0}.str() +
                      ")");

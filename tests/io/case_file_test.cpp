@@ -324,9 +324,14 @@ TEST(CaseFile, OneYamlDocumentPerFile) {
   const int lines = int(std::count(m.begin(), m.end(), '\n'));
   const std::string second = errorOf(m + "---\nmodel: 6dof\n");
   EXPECT_NE(second.find("a second YAML document"), std::string::npos) << second;
-  EXPECT_NE(second.find("t.yaml:" + std::to_string(lines + 2)), std::string::npos) << second;
+  EXPECT_NE(second.find("t.yaml:" + std::to_string(lines + 1)), std::string::npos) << second;  // the --- line
+  const std::string same_line = errorOf(m + "--- {model: 6dof}\n");
+  EXPECT_NE(same_line.find("t.yaml:" + std::to_string(lines + 1)), std::string::npos) << same_line;
+  const std::string after_end = errorOf(m + "...\n# then\nmodel: 6dof\n");  // a bare document after ...
+  EXPECT_NE(after_end.find("t.yaml:" + std::to_string(lines + 3)), std::string::npos) << after_end;
   for (const std::string& ok : {m + "---\n", m + "...\n", m + "---\n# nothing more\n", m + "---\n~\n",
-                                "\xEF\xBB\xBF" + m})
+                                "\xEF\xBB\xBF" + m, "---\n" + m, "%YAML 1.2\n---\n" + m + "...\n",
+                                "\xEF\xBB\xBF---\n" + m, m + "name: '---'\n", m + "name: |\n  ---\n  ...\n"})
     EXPECT_NO_THROW(parseCase(ok, "t.yaml")) << ok;
 }
 

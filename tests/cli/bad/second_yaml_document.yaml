@@ -1,6 +1,6 @@
 # Two YAML documents in one case file: the second (after ---) would be ignored unseen.
 # expect: a second YAML document
-# expect: second_yaml_document.yaml:16
+# expect: second_yaml_document.yaml:15
 schema: 1
 model: 3dof
 flowfield:
