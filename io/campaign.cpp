@@ -752,6 +752,26 @@ TrajectoryPoint pointOf(const kernel::Integrator& integ, const kernel::ParticleB
   return p;
 }
 
+/// The memory the recorded trajectories may take, shared by every pass of a campaign: a pass
+/// that records past it throws (runLanes rethrows it outside its parallel region).
+struct TrajectoryBudget {
+  std::atomic<std::int64_t> points{0};  // recorded so far
+  std::int64_t max_points = 0;          // <= 0: no limit
+  double limit_bytes = 0;
+  std::int64_t asked = 0;               // output.trajectories (as run)
+  std::string where;                    // the case file
+  /// Adds a thread's count; throws when the total is past the limit.
+  void add(std::int64_t n) {
+    const std::int64_t total = points.fetch_add(n) + n;
+    if (max_points > 0 && total > max_points)
+      throw InputError("output.trajectories: the " + std::to_string(asked) + " trajectories asked for hold " +
+                       std::to_string(total) + " points (" + std::to_string(static_cast<long long>(double(total) * double(sizeof(TrajectoryPoint)) / 1e6)) +
+                       " MB) and are still growing, past the " + std::to_string(static_cast<long long>(limit_bytes / 1e6)) +
+                       " MB they may take in memory until the outputs are written (a quarter of this machine's, by default): " +
+                       "ask for fewer (" + where + ")");
+  }
+};
+
 /// What a pass of the lane engine integrates, and where its results go.
 struct LaneJob {
   std::int64_t count = 0;                                     // positions 0 .. count-1
@@ -760,6 +780,7 @@ struct LaneJob {
   std::function<void(std::int64_t, SampleResult&&)> finished;  // thread-safe
   std::function<void()> after_finish;                         // a thread harvested samples
   const std::atomic<std::int64_t>* limit = nullptr;           // samples >= *limit are dropped
+  TrajectoryBudget* trajectory_budget = nullptr;               // the recorded points' memory
 };
 
 struct LaneStats {
@@ -794,6 +815,10 @@ LaneStats runLanes(const CampaignSetup& setup, const SampleDesign& design, std::
       FragmentState s;
       FragmentParams p;
       std::int64_t my_steps = 0;
+      std::int64_t my_points = 0;  // recorded, not yet added to the budget
+      auto recorded = [&] {
+        if (job.trajectory_budget && ++my_points == 4096) job.trajectory_budget->add(std::exchange(my_points, 0));
+      };
       std::size_t active = 0;  // lanes [0, active) are running
       bool pool_dry = false;
       for (;;) {
@@ -821,7 +846,10 @@ LaneStats runLanes(const CampaignSetup& setup, const SampleDesign& design, std::
           }
           lane_sample[active] = i;
           lane_record[active] = job.record(i) ? 1 : 0;
-          if (lane_record[active]) trajs[static_cast<std::size_t>(i)].points.push_back(pointOf(integ, batch, active, 0.0, s));
+          if (lane_record[active]) {
+            trajs[static_cast<std::size_t>(i)].points.push_back(pointOf(integ, batch, active, 0.0, s));
+            recorded();
+          }
           ++active;
         }
         if (active == 0) {
@@ -843,6 +871,7 @@ LaneStats runLanes(const CampaignSetup& setup, const SampleDesign& design, std::
             } else {
               pts.push_back(pointOf(integ, batch, l, batch.time()[l], batch.get(l)));
             }
+            recorded();
           }
           if (finished) {
             job.finished(i, harvest(setup, batch, l, i, lane_varied[l], frame, dims));
@@ -1041,6 +1070,17 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
   res.samples.resize(static_cast<std::size_t>(n));
   res.trajectories.resize(static_cast<std::size_t>(n_traj));
   for (std::int64_t k = 0; k < n_traj; ++k) res.trajectories[static_cast<std::size_t>(k)].sample = k;
+  // The recorded trajectories stay in memory until the outputs are written: a budget, so that
+  // asking for too many ends in an error naming output.trajectories, not in the machine running
+  // out of memory (an up-front bound would be t_max / dt points each, far more than most take).
+  TrajectoryBudget traj_budget;
+  {
+    const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+    traj_budget.limit_bytes = opt.trajectory_memory_limit > 0 ? opt.trajectory_memory_limit : 0.25 * memory;
+    traj_budget.max_points = static_cast<std::int64_t>(std::max(0.0, traj_budget.limit_bytes) / double(sizeof(TrajectoryPoint)));
+    traj_budget.asked = n_traj;
+    traj_budget.where = where(c);
+  }
   res.samples_requested = n;
   res.processes = P;
   res.rank = rank;
@@ -1224,6 +1264,7 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
       };
       job.after_finish = [] {};
       job.limit = &no_limit;
+      job.trajectory_budget = &traj_budget;
       const LaneStats st = runLanes(setup, design, std::min<std::size_t>(B, replay.size()), frame, dims, res.trajectories, job);
       steps += st.steps;
       for (std::size_t k = 0; k < replay.size(); ++k) {
@@ -1352,6 +1393,7 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
       if (root && omp_get_thread_num() == 0) progress.update(std::min(done_count.load(), n));
     };
     job.limit = &limit;
+    job.trajectory_budget = &traj_budget;
     const LaneStats st = runLanes(setup, design, B, frame, dims, res.trajectories, job);
     steps += st.steps;
     if (job.count > 0) threads_used = st.threads;

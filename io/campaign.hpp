@@ -39,6 +39,12 @@ struct CampaignOptions {
   bool overwrite = false;
   /// Share the samples among MPI ranks when the program runs under mpirun (MpiEnvironment).
   bool distributed = true;
+  /// Bytes the points of the recorded trajectories (output.trajectories, kept in memory until the
+  /// outputs are written) may take: past it the campaign stops with an InputError naming
+  /// output.trajectories instead of running the machine out of memory (with outputs written, the
+  /// samples done so far stay in samples.csv). 0: a quarter of the machine's physical memory (the
+  /// vectors that hold the points may take up to twice their size).
+  double trajectory_memory_limit = 0;
 };
 
 struct CampaignResult {

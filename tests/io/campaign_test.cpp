@@ -196,6 +196,34 @@ TEST(CampaignDeterminism, SamplesCsvByteIdentical) {
   fs::remove_all(a.parent_path());
 }
 
+// ---- trajectories' memory ---------------------------------------------------------------------
+
+// The recorded trajectories are kept in memory until the outputs: past their budget the campaign
+// ends in an error naming output.trajectories (and the case), not in the machine running out of
+// memory; within it (the default: a quarter of the machine's memory) it runs as before.
+TEST(CampaignTrajectories, PastTheirMemoryBudgetTheCampaignStopsWithAnError) {
+  std::string text = kSquareMc;
+  const std::string from = "trajectories: 3", to = "trajectories: 40";
+  text.replace(text.find(from), from.size(), to);
+  const Case c = parseCase(text, "test.yaml");
+  CampaignOptions o = memoryOnly(2, 64);
+  o.trajectory_memory_limit = 1000.0 * sizeof(TrajectoryPoint);
+  std::string msg = "(no error)";
+  try {
+    runCampaign(c, o);
+  } catch (const InputError& e) {
+    msg = e.what();
+  }
+  EXPECT_NE(msg.find("output.trajectories: the 40 trajectories asked for hold"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("test.yaml"), std::string::npos) << msg;
+  o.trajectory_memory_limit = 0;
+  const CampaignResult r = runCampaign(c, o);
+  ASSERT_EQ(r.trajectories.size(), 40u);
+  std::size_t points = 0;
+  for (const Trajectory& t : r.trajectories) points += t.points.size();
+  EXPECT_GT(points, 2u * 4096u);  // (the budget is checked every 4096 points a thread records)
+}
+
 // ---- thesis behaviour -----------------------------------------------------------------------
 
 namespace {
