@@ -117,8 +117,8 @@ void BM_WalkTrajectories(benchmark::State& st) {
 void BM_ColdBvh(benchmark::State& st) { icetraj::bench::coldBvhQueries(st, fixture()); }
 
 // (b') The same points located and interpolated all at once (MeshFlowField::sampleScattered: in
-// their Morton order), on Arg threads: what a caller with many points and no hints (a probe, a field transfer, the first
-// location of a batch) gets. Per point and wall time, so Arg 2 is throughput on two threads.
+// their Morton order), on Arg threads: what a caller with many points and no hints (a probe, a
+// field transfer) gets. Per point and wall time, so Arg 2 is throughput on two threads.
 void BM_ColdBvhMany(benchmark::State& st) { icetraj::bench::coldBvhMany(st, fixture()); }
 
 // The BVH traversal alone (rtcPointQuery with a callback that only counts the cells whose boxes

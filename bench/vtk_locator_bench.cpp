@@ -239,8 +239,7 @@ void BM_VtkFindCellMortonOrder(benchmark::State& st) {
   std::vector<double> x(np), y(np), z(np);
   for (std::size_t i = 0; i < np; ++i) x[i] = f.points[i][0], y[i] = f.points[i][1], z[i] = f.points[i][2];
   const im::Vec3 lo = f.mesh->lower(), hi = f.mesh->upper();
-  const double span[3] = {hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
-  const std::vector<std::size_t> order = im::detail::mortonOrder(np, x.data(), y.data(), z.data(), lo.data(), span, 3);
+  const std::vector<std::size_t> order = im::detail::localityOrder(np, x.data(), y.data(), z.data(), lo.data(), hi.data(), 3);
   vtkNew<vtkGenericCell> gc;
   double sum = 0, queries = 0;
   std::int64_t miss = 0;

@@ -752,20 +752,26 @@ TrajectoryPoint pointOf(const kernel::Integrator& integ, const kernel::ParticleB
   return p;
 }
 
+/// The machine's physical memory in bytes (<= 0 when unknown).
+double physicalMemoryBytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? double(pages) * double(page) : 0;
+}
+
 /// The memory the recorded trajectories may take, shared by every pass of a campaign: a pass
 /// that records past it throws (runLanes rethrows it outside its parallel region).
 struct TrajectoryBudget {
   std::atomic<std::int64_t> points{0};  // recorded so far
-  std::int64_t max_points = 0;          // <= 0: no limit
-  double limit_bytes = 0;
+  double limit_bytes = 0;               // <= 0: no limit
   std::int64_t asked = 0;               // output.trajectories (as run)
   std::string where;                    // the case file
   /// Adds a thread's count; throws when the total is past the limit.
   void add(std::int64_t n) {
     const std::int64_t total = points.fetch_add(n) + n;
-    if (max_points > 0 && total > max_points)
+    const double bytes = double(total) * double(sizeof(TrajectoryPoint));
+    if (limit_bytes > 0 && bytes > limit_bytes)
       throw InputError("output.trajectories: the " + std::to_string(asked) + " trajectories asked for hold " +
-                       std::to_string(total) + " points (" + std::to_string(static_cast<long long>(double(total) * double(sizeof(TrajectoryPoint)) / 1e6)) +
+                       std::to_string(total) + " points (" + std::to_string(static_cast<long long>(bytes / 1e6)) +
                        " MB) and are still growing, past the " + std::to_string(static_cast<long long>(limit_bytes / 1e6)) +
                        " MB they may take in memory until the outputs are written (a quarter of this machine's, by default): " +
                        "ask for fewer (" + where + ")");
@@ -1042,7 +1048,7 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
     // Every result is kept until the tallies: refuse a count that memory cannot hold.
     const std::size_t nv = c.monte_carlo ? c.monte_carlo->vary.size() : 0;
     const double per_sample = double(sizeof(SampleResult)) + 8.0 * double(nv) + double(c.targets.size()) + 32.0;
-    const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+    const double memory = physicalMemoryBytes();
     if (memory > 0 && double(n) * per_sample > 0.8 * memory)
       throw InputError("monte_carlo.samples: " + std::to_string(n) + " samples need about " +
                        std::to_string(static_cast<long long>(double(n) * per_sample / 1e9)) +
@@ -1074,13 +1080,9 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
   // asking for too many ends in an error naming output.trajectories, not in the machine running
   // out of memory (an up-front bound would be t_max / dt points each, far more than most take).
   TrajectoryBudget traj_budget;
-  {
-    const double memory = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
-    traj_budget.limit_bytes = opt.trajectory_memory_limit > 0 ? opt.trajectory_memory_limit : 0.25 * memory;
-    traj_budget.max_points = static_cast<std::int64_t>(std::max(0.0, traj_budget.limit_bytes) / double(sizeof(TrajectoryPoint)));
-    traj_budget.asked = n_traj;
-    traj_budget.where = where(c);
-  }
+  traj_budget.limit_bytes = opt.trajectory_memory_limit > 0 ? opt.trajectory_memory_limit : 0.25 * physicalMemoryBytes();
+  traj_budget.asked = n_traj;
+  traj_budget.where = where(c);
   res.samples_requested = n;
   res.processes = P;
   res.rank = rank;

@@ -513,22 +513,7 @@ std::string VtuReader::bytesOf(const ArrayRef& a, const std::string& what, std::
   return out;
 }
 
-template <class T>
-T valueAt(const char* p, std::string_view type, bool big) {
-  using detail::loadOrdered;
-  if (type == "Float64") return T(loadOrdered<double>(p, big));
-  if (type == "Float32") return T(loadOrdered<float>(p, big));
-  if (type == "Int64") return T(loadOrdered<std::int64_t>(p, big));
-  if (type == "UInt64") return T(loadOrdered<std::uint64_t>(p, big));
-  if (type == "Int32") return T(loadOrdered<std::int32_t>(p, big));
-  if (type == "UInt32") return T(loadOrdered<std::uint32_t>(p, big));
-  if (type == "Int16") return T(loadOrdered<std::int16_t>(p, big));
-  if (type == "UInt16") return T(loadOrdered<std::uint16_t>(p, big));
-  if (type == "Int8" || type == "Char") return T(static_cast<signed char>(*p));
-  return T(static_cast<unsigned char>(*p));
-}
-
-/// valueAt() for n consecutive values of one type, the type decided once, not per value.
+/// n consecutive values of a VTK type at p, as T: the type decided once, not per value.
 template <class T>
 void valuesAt(const char* p, std::size_t n, std::string_view type, bool big, T* out) {
   using detail::loadOrdered;
@@ -551,6 +536,13 @@ void valuesAt(const char* p, std::size_t n, std::string_view type, bool big, T* 
   for (std::size_t i = 0; i < n; ++i) out[i] = T(static_cast<unsigned char>(p[i]));
 }
 
+/// One value of a VTK type at p, as T.
+template <class T>
+T valueAt(const char* p, std::string_view type, bool big) {
+  T v;
+  valuesAt<T>(p, 1, type, big, &v);
+  return v;
+}
 
 template <class T, class Parse>
 std::vector<T> VtuReader::asciiValues(const ArrayRef& a, const std::string& what, Parse&& parse) {

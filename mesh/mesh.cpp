@@ -596,8 +596,8 @@ UnstructuredMesh buildMesh(const RawMesh& raw, const MeshOptions& opt) {
   if (opt.reorder && nc > 1) {
     // (key, cell) pairs: sorting them is the stable sort by key, on all threads
     std::vector<std::pair<std::uint64_t, std::int32_t>> order(nc);
-    const double span[3] = {std::max(m.hi_[0] - m.lo_[0], 1e-300), std::max(m.hi_[1] - m.lo_[1], 1e-300),
-                            std::max(m.hi_[2] - m.lo_[2], 1e-300)};
+    double span[3];
+    detail::boxSpan(m.lo_.data(), m.hi_.data(), span);
 #pragma omp parallel for schedule(static)
     for (std::int64_t ci = 0; ci < std::int64_t(nc); ++ci) {
       const Vec3 g = m.cellCentroid(std::int32_t(ci));

@@ -80,7 +80,6 @@ void MeshFlowField::init() {
   }
 }
 
-
 std::size_t MeshFlowField::laneCacheColumns() const {
   return mesh_->dimension() == 3 ? detail::lane_cache::columns(mesh_->hasDensity() ? 4 : 3) : 0;
 }
@@ -291,9 +290,8 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
       const std::int32_t c = q.cell[il];
       if (converged[l] && violation[l] > elements::kInsideTol && block[kPack * lc::kInterior + l] != 0) {
         // Just outside an interior cell (converged, or affine and near: a small step of a
-        // trajectory): the walk goes
-        // on from the neighbour across the violated parametric face, without testing this cell
-        // again. (The locator's own test may pick the face whose plane the point is clearly
+        // trajectory): the walk goes on from the neighbour across the violated parametric face,
+        // without testing this cell again. (The locator's own test may pick the face whose plane the point is clearly
         // beyond instead; inside the mesh either walk ends in the cell that holds the point. Next
         // to the hull, where the face decides between a wall hit and the far field, the locator
         // decides from the cell itself, exactly as without the cache.)

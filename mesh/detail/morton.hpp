@@ -34,6 +34,11 @@ inline std::uint64_t mortonCode(const double* p, const double* lo, const double*
   return code;
 }
 
+/// The sides of the box [lo, hi], a flat one counted 1e-300 wide (the codes divide by them).
+inline void boxSpan(const double* lo, const double* hi, double* span) {
+  for (int a = 0; a < 3; ++a) span[a] = std::max(hi[a] - lo[a], 1e-300);
+}
+
 /// The indices of n points (SoA; z unused when dim is 2) in the Morton order of their positions in
 /// the box [lo, lo + span], ties in index order; codes and sort on OpenMP threads.
 inline std::vector<std::size_t> mortonOrder(std::size_t n, const double* x, const double* y, const double* z,
@@ -54,7 +59,7 @@ inline std::vector<std::size_t> mortonOrder(std::size_t n, const double* x, cons
 /// Below this many points a caller's own order is kept (nothing to gain from sorting).
 constexpr std::size_t kMortonSortFrom = 256;
 
-/// mortonOrder in the box [lo, hi] (a flat side counted 1e-300 wide), or 0 .. n-1 in turn when n
+/// mortonOrder in the box [lo, hi] (boxSpan), or 0 .. n-1 in turn when n
 /// is below kMortonSortFrom: the order CellLocator::findMany and MeshFlowField::sampleScattered
 /// take points in.
 inline std::vector<std::size_t> localityOrder(std::size_t n, const double* x, const double* y, const double* z,
@@ -64,8 +69,8 @@ inline std::vector<std::size_t> localityOrder(std::size_t n, const double* x, co
     for (std::size_t i = 0; i < n; ++i) order[i] = i;
     return order;
   }
-  const double span[3] = {std::max(hi[0] - lo[0], 1e-300), std::max(hi[1] - lo[1], 1e-300),
-                          std::max(hi[2] - lo[2], 1e-300)};
+  double span[3];
+  boxSpan(lo, hi, span);
   return mortonOrder(n, x, y, z, lo, span, dim);
 }
 

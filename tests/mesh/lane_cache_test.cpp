@@ -527,24 +527,13 @@ TEST(LaneCache, AMovedLaneKeepsItsCacheEntry) {
   }
 }
 
-}  // namespace
-}  // namespace icetraj::mesh
-
-namespace icetraj::mesh {
-namespace {
-
 // A lane leaving its cell is sent to the neighbour its entry names (kNeighbours, kInterior), with
 // no mesh data read: the entry must be the mesh's adjacency, for every cell of a mixed mesh, the
 // hull cells included. (A wrong neighbour would not change an answer, the walk going on from
 // there, only the hops: this checks the entry itself.)
 TEST(LaneCache, AnEntryHoldsItsCellsNeighbours) {
-  BlockSpec s;
-  s.nx = s.ny = s.nz = 5;
-  s.jitter = 0.1;
-  RawMesh raw = blockMesh(s);
-  const double a[3] = {1, 2, 3}, g[3][3] = {};
-  addLinearField(raw, "U", 3, a, g, false);
-  const UnstructuredMesh m = buildMesh(raw);
+  const auto mesh = mixedMesh(BlockMix::Mixed, 0.1, false);
+  const UnstructuredMesh& m = *mesh;
   const double tag = lc::fieldTag(1);
   std::vector<double> block(4 * lc::columns(3));
   int interior = 0, hull = 0;

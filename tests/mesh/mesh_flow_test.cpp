@@ -19,12 +19,19 @@ namespace ik = icetraj::kernel;
 const double kA[3] = {30.0, -2.0, 0.5};
 const double kG[3][3] = {{3, -7, 1}, {2, 1, -4}, {-5, 9, 2}};
 
-UnstructuredMesh flowMesh() {
+/// A jittered 6^3 block mesh carrying the linear velocity kA + kG x.
+RawMesh linearFlowBlock() {
   BlockSpec s;
   s.nx = s.ny = s.nz = 6;
   s.jitter = 0.15;
   RawMesh raw = blockMesh(s);
   addLinearField(raw, "U", 3, kA, kG, false);
+  return raw;
+}
+
+/// linearFlowBlock() with a linear density too.
+UnstructuredMesh flowMesh() {
+  RawMesh raw = linearFlowBlock();
   const double r0[1] = {1.1};
   const double rg[1][3] = {{0.1, -0.05, 0.02}};
   addLinearField(raw, "rho", 1, r0, rg, false);
@@ -177,11 +184,7 @@ TEST(MeshFlow, ScatteredPointsGetWhatEachGetsAloneWithoutAHint) {
 // sampleScattered with what a query may leave out (no active, flag or cell arrays), a mesh with no
 // density (q.rho then untouched), a NaN point, and a 2D mesh.
 TEST(MeshFlow, ScatteredPointsWithOptionalArraysLeftOutAndIn2D) {
-  BlockSpec s;
-  s.nx = s.ny = s.nz = 6;
-  s.jitter = 0.15;
-  RawMesh raw3 = blockMesh(s);
-  addLinearField(raw3, "U", 3, kA, kG, false);
+  RawMesh raw3 = linearFlowBlock();
   RawMesh raw2 = planarMesh(20, 10, {0, 0, 0}, {2, 1, 0}, 0.2, 3);
   addLinearField(raw2, "U", 3, kA, kG, false);
   for (const RawMesh* raw : {&raw3, &raw2}) {
