@@ -118,7 +118,7 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
   const UnstructuredMesh& m = *mesh_;
   const int comps = m.hasDensity() ? 4 : 3;
   const std::size_t block_doubles = kPack * laneCacheColumns();
-  const double tag = lc::fieldTag(id());
+  const double owner = lc::ownerOf(id());
   // The lanes the cache does not settle, located together (findBatch packs their cells by type):
   // the lane, the cell its search starts in, and whether its Newton start is its last xi.
   constexpr int kMaxPending = 256;
@@ -151,7 +151,7 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
       double* block = q.cache + (i / kPack) * block_doubles;
       const int kind = loc[k].status == LocateStatus::Inside ? detail::laneCacheKind(m.cellType(loc[k].cell)) : -1;
       if (kind >= 0)
-        detail::fillLaneCache(m, tag, loc[k].cell, kind, comps, block, int(i % kPack));
+        detail::fillLaneCache(m, id(), loc[k].cell, kind, comps, block, int(i % kPack));
       else
         block[kPack * lc::kKey + i % kPack] = 0;
     }
@@ -173,7 +173,8 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
     if (lanes == kPack) {
       const std::int32_t* h = q.cell + i;
       const V4 hv = {double(h[0]), double(h[1]), double(h[2]), double(h[3])};
-      hit = (hv >= 0) & (detail::load4(block + kPack * lc::kKey) == hv + (tag + 1));
+      hit = (hv >= 0) & (detail::load4(block + kPack * lc::kKey) == hv + 1) &
+            (detail::load4(block + kPack * lc::kOwner) == owner);
       if (q.active) {
         std::uint32_t a4;
         std::memcpy(&a4, q.active + i, sizeof a4);
@@ -183,7 +184,8 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
     } else {
       for (int l = 0; l < lanes; ++l) {
         const std::int32_t h = q.cell[i + std::size_t(l)];
-        hit[l] = (!q.active || q.active[i + std::size_t(l)]) && h >= 0 && block[kPack * lc::kKey + l] == lc::keyOf(tag, h)
+        hit[l] = (!q.active || q.active[i + std::size_t(l)]) && h >= 0 && block[kPack * lc::kKey + l] == lc::keyOf(h) &&
+                         block[kPack * lc::kOwner + l] == owner
                      ? -1
                      : 0;
       }

@@ -31,7 +31,7 @@ namespace icetraj::mesh::detail {
 /// The columns of one lane's entry (FlowQuery::cache: blocks of kPack lanes, column k of lane l of
 /// a block at block[kPack * k + l]).
 namespace lane_cache {
-constexpr int kKey = 0;     // keyOf(field tag, cell) (0: empty; a zero-filled cache holds nothing)
+constexpr int kKey = 0;     // keyOf(cell) (0: empty; a zero-filled cache holds nothing)
 constexpr int kKind = 1;    // 0 hexahedron, 1 wedge, 2 pyramid, 3 tetrahedron
 constexpr int kSize = 2;    // the map's size (residual tolerance, as PackedMap::size)
 constexpr int kX0 = 3;      // node 0, 3 columns
@@ -51,13 +51,14 @@ constexpr int kAffine = 42;
 // f below the type's face count; 0 past it).
 constexpr int kInterior = 43;
 constexpr int kNeighbours = 44;  // 6 columns
-constexpr int kField = 50;   // F[c][j] at kField + 8 c + j, c = u, v, w (, rho), j = 0 constant, 1..7 as A
-/// The key of cell c's entry filled by a field with tag (1 .. 2^21, from FlowField::id): one
-/// exact double per (field, cell), so that a cache another field filled on the same mesh (two
-/// solutions on one grid sharing a caller's FlowQuery::cache) is never read as this one's.
-constexpr double kTagUnit = 2147483648.0;  // 2^31 > any cell + 1
-inline double fieldTag(std::uint64_t id) { return double(id % (1u << 21) + 1) * kTagUnit; }
-inline double keyOf(double tag, std::int32_t c) { return tag + double(c) + 1; }
+// The field that filled the entry (ownerOf(FlowField::id)), so that an entry another field filled
+// on the same mesh (two solutions on one grid sharing a caller's FlowQuery::cache) is never read
+// as this one's, however many fields a program makes.
+constexpr int kOwner = 50;
+constexpr int kField = 51;   // F[c][j] at kField + 8 c + j, c = u, v, w (, rho), j = 0 constant, 1..7 as A
+inline double keyOf(std::int32_t c) { return double(c) + 1; }
+/// A field id as an exact double (ids count the fields made: far below 2^53).
+inline double ownerOf(std::uint64_t id) { return double(id); }
 /// Columns for a field of 3 (velocity) or 4 (and density) components.
 constexpr std::size_t columns(int components) { return std::size_t(kField + 8 * components); }
 }  // namespace lane_cache
@@ -119,9 +120,9 @@ inline void monomials(int kind, const double* f, double* m) {
 inline B4 invert3(const V4 (*J)[3], V4 (*Jinv)[3]);
 
 /// Fills lane l (0..kPack) of a cache block with cell c (kind = laneCacheKind of its type, >= 0)
-/// for the field with the given tag (fieldTag);
+/// for the field with the given id (FlowField::id);
 /// components 3 or 4 (u, v, w and rho, from the node records).
-inline void fillLaneCache(const UnstructuredMesh& m, double tag, std::int32_t c, int kind, int components, double* block,
+inline void fillLaneCache(const UnstructuredMesh& m, std::uint64_t field_id, std::int32_t c, int kind, int components, double* block,
                           int l) {
   using namespace lane_cache;
   static constexpr int kNodesOf[4] = {8, 6, 5, 4};
@@ -133,7 +134,8 @@ inline void fillLaneCache(const UnstructuredMesh& m, double tag, std::int32_t c,
     for (int a = 0; a < 7; ++a) v[a][k] = r[a];
   }
   auto col = [&](int k) -> double& { return block[kPack * k + l]; };
-  col(kKey) = keyOf(tag, c);
+  col(kKey) = keyOf(c);
+  col(kOwner) = ownerOf(field_id);
   col(kKind) = kind;
   double size = 0;
   for (int i = 0; i < 3; ++i) {

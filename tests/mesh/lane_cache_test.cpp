@@ -322,6 +322,27 @@ TEST(LaneCache, AFieldDoesNotReadAnotherFieldsEntries) {
   }
 }
 
+// The same with fields made far apart: their ids differ by 2^21, which the entry's key held
+// modulo 2^21 before, so that the second field read the first one's entries as its own.
+TEST(LaneCache, FieldsMadeMillionsApartDoNotShareEntries) {
+  const RawMesh raw1 = TwoFields::grid(kA), raw2 = TwoFields::grid(TwoFields::kA2);
+  const MeshFlowField f1{buildMesh(raw1)};
+  const std::uint64_t apart = std::uint64_t(1) << 21;
+  for (std::uint64_t k = 0; f1.id() + apart > ik::UniformFlow({0, 0, 0}).id() + 1; ++k) ASSERT_LT(k, apart);
+  const MeshFlowField f2{buildMesh(raw2)};
+  ASSERT_EQ(f2.id() - f1.id(), apart);  // (ids count the fields made, one at a time here)
+  Lanes L(8, f1.laneCacheColumns());
+  for (std::size_t i = 0; i < 8; ++i) L.x[i] = 0.1 + 0.1 * double(i), L.y[i] = 0.4, L.z[i] = 0.6;
+  L.sample(f1, true);
+  L.sample(f1, true);
+  L.sample(f2, true);
+  for (std::size_t i = 0; i < 8; ++i) {
+    const Vec3 want = f2.velocityAt({L.x[i], L.y[i], L.z[i]});
+    EXPECT_NEAR(L.u[i], want[0], 1e-11) << i;
+    EXPECT_NEAR(L.v[i], want[1], 1e-11) << i;
+  }
+}
+
 // A lane inside its cached cell is answered from the cache alone: a changed cached coefficient
 // changes the answer (so the test above compared the cached path, not the mesh's), and a cache
 // whose key is another cell is not read.
@@ -338,7 +359,8 @@ TEST(LaneCache, ALaneInItsCachedCellIsAnsweredFromTheCache) {
   for (std::size_t i = 0; i < 8; ++i) L.entry(lc::kKey, i) += 1;  // another cell's key
   L.sample(field, true);
   for (std::size_t i = 0; i < 8; ++i) EXPECT_NEAR(L.u[i], u0[i], 1e-11) << i;  // read from the mesh, refilled
-  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(L.entry(lc::kKey, i), lc::keyOf(lc::fieldTag(field.id()), L.cell[i]));
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(L.entry(lc::kKey, i), lc::keyOf(L.cell[i]));
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(L.entry(lc::kOwner, i), lc::ownerOf(field.id()));
 }
 
 // An affine cell (every tetrahedron; a hexahedron of an undistorted grid) is cached with its exact,
@@ -534,7 +556,6 @@ TEST(LaneCache, AMovedLaneKeepsItsCacheEntry) {
 TEST(LaneCache, AnEntryHoldsItsCellsNeighbours) {
   const auto mesh = mixedMesh(BlockMix::Mixed, 0.1, false);
   const UnstructuredMesh& m = *mesh;
-  const double tag = lc::fieldTag(1);
   std::vector<double> block(4 * lc::columns(3));
   int interior = 0, hull = 0;
   for (std::int32_t c = 0; c < m.cellCount(); ++c) {
@@ -542,7 +563,7 @@ TEST(LaneCache, AnEntryHoldsItsCellsNeighbours) {
     ASSERT_GE(kind, 0);
     EXPECT_EQ(md::cellTypeOfKind(kind), m.cellType(c));
     const int l = c % 4;
-    md::fillLaneCache(m, tag, c, kind, 3, block.data(), l);
+    md::fillLaneCache(m, 1, c, kind, 3, block.data(), l);
     bool on_hull = false;
     for (int f = 0; f < m.faceCount(c); ++f) {
       EXPECT_EQ(block[4 * (lc::kNeighbours + f) + l], double(m.neighbour(c, f))) << c << " " << f;
