@@ -636,6 +636,16 @@ struct Checkpoint {
   std::int64_t samples_done = 0;
   bool complete = false;
   bool stopped_early = false;
+  // samples.csv as the last sync left it on the disk (SamplesCsvWriter::synced): rows, bytes from
+  // the start of the file, and their FNV-1a digest. bytes < 0: not recorded (no samples.csv yet,
+  // or a checkpoint of an older icetraj).
+  std::int64_t synced_rows = 0, synced_bytes = -1;
+  std::uint64_t synced_digest = 0;
+  void stamp(const SamplesCsvWriter& w) {
+    synced_rows = w.synced().rows;
+    synced_bytes = w.synced().bytes;
+    synced_digest = w.synced().digest;
+  }
 };
 
 std::string checkpointJson(const Checkpoint& k) {
@@ -648,6 +658,12 @@ std::string checkpointJson(const Checkpoint& k) {
   s += "  \"sampling\": " + jsonString(k.sampling) + ",\n";
   s += "  \"samples_done\": " + std::to_string(k.samples_done) + ",\n";
   s += std::string("  \"complete\": ") + (k.complete ? "true" : "false") + ",\n";
+  if (k.synced_bytes >= 0) {
+    char digest[17];
+    std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(k.synced_digest));
+    s += "  \"samples_csv_synced\": {\"rows\": " + std::to_string(k.synced_rows) +
+         ", \"bytes\": " + std::to_string(k.synced_bytes) + ", \"fnv1a\": \"" + digest + "\"},\n";
+  }
   s += std::string("  \"stopped_early\": ") + (k.stopped_early ? "true" : "false") + "\n}\n";
   return s;
 }
@@ -663,6 +679,15 @@ Checkpoint readCheckpoint(const fs::path& path) {
     k.samples_done = n["samples_done"].as<std::int64_t>();
     k.complete = n["complete"].as<bool>();
     k.stopped_early = n["stopped_early"] ? n["stopped_early"].as<bool>() : false;
+    if (const YAML::Node sy = n["samples_csv_synced"]) {
+      k.synced_rows = sy["rows"].as<std::int64_t>();
+      k.synced_bytes = sy["bytes"].as<std::int64_t>();
+      const std::string d = sy["fnv1a"].as<std::string>();
+      const bool hex = d.size() == 16 && d.find_first_not_of("0123456789abcdef") == std::string::npos;
+      if (!hex || k.synced_bytes < 0 || k.synced_rows < 0)
+        throw std::runtime_error("samples_csv_synced: expected rows >= 0, bytes >= 0 and a 16-digit hex fnv1a");
+      k.synced_digest = std::stoull(d, nullptr, 16);
+    }
     return k;
   } catch (const YAML::Exception& e) {
     throw InputError("cannot resume: " + path.string() + " is not a readable checkpoint (" + e.msg + ")");
@@ -1133,6 +1158,13 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
           // No samples.csv after a checkpoint of 0 samples: the run was stopped before it wrote any.
           if (!fs::exists(csv) && old.samples_done > 0) throw InputError(refuse + csv.string() + " is missing" + over);
           resuming = fs::exists(csv);
+          // The rows the checkpoint saw synced must still be the file's first bytes (a crash of
+          // the machine keeps them; an edit, a copy over it or a damaged disk does not).
+          if (resuming && old.synced_bytes >= 0 &&
+              !SamplesCsvWriter::beginsWithSynced(csv, {old.synced_rows, old.synced_bytes, old.synced_digest}))
+            throw InputError(refuse + csv.string() + " no longer begins with the " + std::to_string(old.synced_rows) +
+                             " rows this campaign wrote and synced (its first " + std::to_string(old.synced_bytes) +
+                             " bytes differ: edited, or damaged?)" + over);
         } else if (fs::exists(csv)) {
           throw InputError("cannot resume " + dir.string() + ": it has samples.csv but no checkpoint.json, so nothing "
                            "says which case and seed wrote it; run without --resume to start over");
@@ -1155,6 +1187,7 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
         std::move(rows.begin(), rows.end(), res.samples.begin());
         res.resumed_from = kept;
         ck.samples_done = kept;
+        ck.stamp(*writer);
         writeFileAtomic(checkpoint_path, checkpointJson(ck));
       } else {
         if (!opt.resume && !opt.overwrite && fs::exists(checkpoint_path)) {
@@ -1345,6 +1378,7 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
         // (a checkpoint that says complete must not outlive the rows it counts: synced first)
         if (ck.complete) writer->sync();
         ck.stopped_early = res.stopped_early;
+        ck.stamp(*writer);
         writeFileAtomic(checkpoint_path, checkpointJson(ck));
       }
     }
@@ -1484,6 +1518,7 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
     ck.samples_done = rows;
     ck.complete = true;
     ck.stopped_early = res.stopped_early;
+    ck.stamp(*writer);
     writeFileAtomic(checkpoint_path, checkpointJson(ck));
     if (c.output.plots && opt.plots) {
       const fs::path script = plotScript();

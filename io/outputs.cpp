@@ -265,14 +265,14 @@ SamplesCsvWriter::SamplesCsvWriter(const fs::path& path, std::vector<std::string
       }
       for (std::size_t i = first_nl + 1; i <= last_nl; ++i)
         if (text[i] == '\n') ++rows_;
+      bytes_ = static_cast<std::int64_t>(last_nl + 1);
+      digest_ = fnv1a(std::string_view(text).substr(0, last_nl + 1));
     }
   }
   file_ = std::fopen(path_.c_str(), write_header ? "wb" : "ab");
   if (!file_) throw Error(path_.string() + ": cannot open for writing: " + errnoText());
   if (write_header) {
-    const std::string line = header + "\n";
-    if (std::fwrite(line.data(), 1, line.size(), file_) != line.size() || std::fflush(file_) != 0)
-      throw Error(path_.string() + ": write failed: " + errnoText());
+    append(header + "\n");
     // A new file: its folder's entry synced too, so that a crash of the machine cannot lose the
     // file itself (its rows are synced as they are written, see write()).
     const fs::path dir = path_.has_parent_path() ? path_.parent_path() : fs::path(".");
@@ -282,6 +282,7 @@ SamplesCsvWriter::SamplesCsvWriter(const fs::path& path, std::vector<std::string
       ::close(fd);
     }
   }
+  sync();  // the header, or the kept rows, on the disk: what synced() says from the start
 }
 
 namespace {
@@ -311,6 +312,9 @@ SamplesCsvWriter::SamplesCsvWriter(SamplesCsvWriter&& o) noexcept
       target_names_(std::move(o.target_names_)),
       file_(std::exchange(o.file_, nullptr)),
       rows_(o.rows_),
+      bytes_(o.bytes_),
+      digest_(o.digest_),
+      synced_(o.synced_),
       last_sync_(o.last_sync_) {}
 
 SamplesCsvWriter& SamplesCsvWriter::operator=(SamplesCsvWriter&& o) noexcept {
@@ -321,6 +325,9 @@ SamplesCsvWriter& SamplesCsvWriter::operator=(SamplesCsvWriter&& o) noexcept {
     target_names_ = std::move(o.target_names_);
     file_ = std::exchange(o.file_, nullptr);
     rows_ = o.rows_;
+    bytes_ = o.bytes_;
+    digest_ = o.digest_;
+    synced_ = o.synced_;
     last_sync_ = o.last_sync_;
   }
   return *this;
@@ -342,16 +349,39 @@ void SamplesCsvWriter::write(std::span<const SampleResult> chunk) {
     text += '\n';
     ++next;
   }
-  if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0)
-    throw Error(path_.string() + ": write failed: " + errnoText());
+  append(text);
   rows_ = next;
   if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_sync_).count() >= kSyncSeconds) sync();
+}
+
+std::uint64_t SamplesCsvWriter::fnv1a(std::string_view bytes, std::uint64_t digest) {
+  for (const char ch : bytes) {
+    digest ^= static_cast<unsigned char>(ch);
+    digest *= 0x100000001b3ULL;
+  }
+  return digest;
+}
+
+bool SamplesCsvWriter::beginsWithSynced(const fs::path& path, const Synced& s) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in || s.bytes < 0) return false;
+  std::string head(static_cast<std::size_t>(s.bytes), '\0');
+  in.read(head.data(), s.bytes);
+  return in.gcount() == s.bytes && fnv1a(head) == s.digest;
+}
+
+void SamplesCsvWriter::append(std::string_view text) {
+  if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0)
+    throw Error(path_.string() + ": write failed: " + errnoText());
+  bytes_ += static_cast<std::int64_t>(text.size());
+  digest_ = fnv1a(text, digest_);
 }
 
 void SamplesCsvWriter::sync() {
   if (!file_) return;
   if (std::fflush(file_) != 0 || ::fdatasync(::fileno(file_)) != 0)
     throw Error(path_.string() + ": sync to disk failed: " + errnoText());
+  synced_ = {rows_, bytes_, digest_};
   last_sync_ = std::chrono::steady_clock::now();
 }
 
@@ -361,6 +391,7 @@ void SamplesCsvWriter::close() {
   const bool closed = std::fclose(file_) == 0;
   file_ = nullptr;
   if (!ok || !closed) throw Error(path_.string() + ": close failed: " + errnoText());
+  synced_ = {rows_, bytes_, digest_};
 }
 
 std::vector<SampleResult> readSamplesCsv(const fs::path& path, const std::vector<std::string>& varied_keys,

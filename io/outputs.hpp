@@ -68,6 +68,19 @@ class SamplesCsvWriter {
 
   /// Rows in the file: the next sample number to write.
   std::int64_t rows() const { return rows_; }
+  /// What the last sync put on the disk: its rows, its bytes (header included) and their
+  /// fnv1a(). checkpoint.json records it, so that --resume can tell the rows it keeps are the ones
+  /// this campaign wrote (a crash of the machine keeps at least these bytes).
+  struct Synced {
+    std::int64_t rows = 0, bytes = 0;
+    std::uint64_t digest = 0;
+  };
+  const Synced& synced() const { return synced_; }
+  /// FNV-1a (64 bits) of bytes, continuing from digest (the offset basis: an empty text).
+  static std::uint64_t fnv1a(std::string_view bytes, std::uint64_t digest = 0xcbf29ce484222325ULL);
+  /// Whether the file at path still begins with the bytes a sync recorded (s.bytes of them, whose
+  /// digest is s.digest); false for a shorter or unreadable file.
+  static bool beginsWithSynced(const std::filesystem::path& path, const Synced& s);
   const std::filesystem::path& path() const { return path_; }
   /// The header line's column names.
   static std::vector<std::string> columns(const std::vector<std::string>& varied_keys,
@@ -77,7 +90,10 @@ class SamplesCsvWriter {
   std::filesystem::path path_;
   std::vector<std::string> varied_keys_, target_names_;
   std::FILE* file_ = nullptr;
-  std::int64_t rows_ = 0;
+  std::int64_t rows_ = 0, bytes_ = 0;
+  std::uint64_t digest_ = fnv1a({});
+  Synced synced_{0, 0, fnv1a({})};
+  void append(std::string_view text);  // writes and flushes, the digest following
   std::chrono::steady_clock::time_point last_sync_ = std::chrono::steady_clock::now();
 };
 

@@ -901,6 +901,25 @@ void interrupt(const fs::path& d, std::int64_t rows, std::int64_t checkpoint_row
   ck.replace(k, e - k, key + std::to_string(checkpoint_rows));
   const std::size_t c = ck.find("\"complete\": true");
   if (c != std::string::npos) ck.replace(c, 16, "\"complete\": false");
+  // What the last sync before the checkpoint put on the disk: its first checkpoint_rows rows.
+  std::size_t synced = csv.find('\n');
+  for (std::int64_t r = 0; r < checkpoint_rows; ++r) synced = csv.find('\n', synced + 1);
+  const std::string head = csv.substr(0, synced + 1);
+  char digest[17];
+  std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(SamplesCsvWriter::fnv1a(head)));
+  const std::size_t s0 = ck.find("\"samples_csv_synced\": "), s1 = ck.find('}', s0);
+  ASSERT_NE(s0, std::string::npos);
+  ck.replace(s0, s1 + 1 - s0, "\"samples_csv_synced\": {\"rows\": " + std::to_string(checkpoint_rows) +
+                                  ", \"bytes\": " + std::to_string(head.size()) + ", \"fnv1a\": \"" + digest + "\"}");
+  std::ofstream(d / "checkpoint.json", std::ios::binary | std::ios::trunc) << ck;
+}
+
+/// checkpoint.json as an icetraj before samples_csv_synced wrote it.
+void dropSyncedRecord(const fs::path& d) {
+  std::string ck = slurp(d / "checkpoint.json");
+  const std::size_t s0 = ck.find("  \"samples_csv_synced\": "), s1 = ck.find('\n', s0);
+  ASSERT_NE(s0, std::string::npos);
+  ck.erase(s0, s1 + 1 - s0);
   std::ofstream(d / "checkpoint.json", std::ios::binary | std::ios::trunc) << ck;
 }
 
@@ -1000,13 +1019,18 @@ TEST(CampaignResume, RefusesAnotherCaseSeedOrSampleCount) {
   fs::remove_all(d);
   EXPECT_EQ(runCampaign(c, o).resumed_from, 0);
   EXPECT_TRUE(fs::exists(d / "summary.json"));
-  // A kept row that does not recompute the same (an edited file) is caught on the trajectories'
-  // samples, which resume recomputes.
+  // An edited kept row: the checkpoint's digest of the synced rows no longer matches.
   interrupt(d, 500, 500);
   std::string csv = slurp(d / "samples.csv");
   const std::size_t row1 = csv.find(",crossed,", csv.find("\n1,"));
   csv.replace(row1, 9, ",timeout,");  // sample 1's status
   std::ofstream(d / "samples.csv", std::ios::binary | std::ios::trunc) << csv;
+  e = inputErrorOf(c, o);
+  EXPECT_NE(e.find("samples.csv no longer begins with the 500 rows this campaign wrote and synced"), std::string::npos)
+      << e;
+  // A checkpoint without that record (an older icetraj's) still resumes, and the edit is caught
+  // on the trajectories' samples, which resume recomputes.
+  dropSyncedRecord(d);
   try {
     runCampaign(c, o);
     ADD_FAILURE() << "an edited samples.csv was resumed";
@@ -1014,6 +1038,33 @@ TEST(CampaignResume, RefusesAnotherCaseSeedOrSampleCount) {
     EXPECT_NE(std::string(err.what()).find("sample 1 computes differently from its row in samples.csv"), std::string::npos)
         << err.what();
   }
+}
+
+// The rows a resume keeps must begin with the ones the checkpoint saw synced: more rows after
+// them (written, not synced, when the run was killed) are kept; fewer, or other bytes, refused.
+TEST(CampaignResume, KeptRowsMustBeginWithTheSyncedOnes) {
+  const Case c = parseCase(stripMc(1000, "random", "", 2), "t.yaml");
+  const fs::path ref = freshDir("resume_synced_ref"), d = freshDir("resume_synced");
+  runCampaign(c, writing(ref, 2, 64));
+  runCampaign(c, writing(d, 2, 64));
+  CampaignOptions o = writing(d, 2, 64);
+  o.resume = true;
+  interrupt(d, 600, 300);  // 600 rows on the disk, 300 of them synced
+  EXPECT_EQ(runCampaign(c, o).resumed_from, 600);
+  expectSameOutputs(ref, d);
+  interrupt(d, 600, 300);
+  const std::string csv = slurp(d / "samples.csv");
+  std::ofstream(d / "samples.csv", std::ios::binary | std::ios::trunc) << csv.substr(0, csv.size() / 3);
+  const std::string e = inputErrorOf(c, o);
+  EXPECT_NE(e.find("samples.csv no longer begins with the 300 rows this campaign wrote and synced"), std::string::npos)
+      << e;
+  EXPECT_NE(e.find("run without --resume to start over"), std::string::npos) << e;
+  // A damaged record is a damaged checkpoint.
+  std::string ck = slurp(d / "checkpoint.json");
+  ck.replace(ck.find("\"fnv1a\": \"") + 10, 3, "xyz");
+  std::ofstream(d / "checkpoint.json", std::ios::binary | std::ios::trunc) << ck;
+  const std::string e2 = inputErrorOf(c, o);
+  EXPECT_NE(e2.find("is not a readable checkpoint (samples_csv_synced"), std::string::npos) << e2;
 }
 
 TEST(CampaignResume, TheCaseHashCoversTheFilesTheCaseNames) {

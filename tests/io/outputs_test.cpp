@@ -330,6 +330,46 @@ TEST(SamplesCsv, ResumeKeepsRowsAndCutsAnIncompleteOne) {
   EXPECT_EQ(std::count(fresh.begin(), fresh.end(), '\n'), 1);
 }
 
+// synced() says what the last sync put on the disk: the rows, the bytes and their digest, which
+// beginsWithSynced() checks the file against (checkpoint.json keeps it for --resume).
+TEST(SamplesCsv, SyncedSaysWhatTheDiskHolds) {
+  const auto dir = freshDir("out");
+  const Case c = twoDimCase(dir);
+  const fs::path csv = dir / "samples.csv";
+  SamplesCsvWriter::Synced at_two;
+  {
+    SamplesCsvWriter w(c);
+    EXPECT_EQ(w.synced().rows, 0);  // the header, synced when the file is made
+    EXPECT_EQ(w.synced().bytes, std::int64_t(slurp(csv).size()));
+    w.write(sampleRow(0));
+    w.write(sampleRow(1));
+    w.sync();
+    at_two = w.synced();
+    EXPECT_EQ(at_two.rows, 2);
+    EXPECT_EQ(at_two.bytes, std::int64_t(slurp(csv).size()));
+    EXPECT_EQ(at_two.digest, SamplesCsvWriter::fnv1a(slurp(csv)));
+    w.write(sampleRow(2));  // written, not yet synced (the next sync is up to kSyncSeconds away)
+    EXPECT_EQ(w.synced().rows, 2);
+    w.close();
+    EXPECT_EQ(w.synced().rows, 3);
+    EXPECT_EQ(w.synced().digest, SamplesCsvWriter::fnv1a(slurp(csv)));
+  }
+  EXPECT_TRUE(SamplesCsvWriter::beginsWithSynced(csv, at_two));  // rows after it do not matter
+  // A resumed writer starts from the kept rows, synced.
+  {
+    SamplesCsvWriter w(c, SamplesCsvWriter::Mode::Resume);
+    EXPECT_EQ(w.synced().rows, 3);
+    EXPECT_EQ(w.synced().bytes, std::int64_t(slurp(csv).size()));
+  }
+  std::string text = slurp(csv);
+  text[text.find("\n1,") + 1] = '7';  // an edit of a synced row
+  std::ofstream(csv, std::ios::binary | std::ios::trunc) << text;
+  EXPECT_FALSE(SamplesCsvWriter::beginsWithSynced(csv, at_two));
+  std::ofstream(csv, std::ios::binary | std::ios::trunc) << text.substr(0, 20);  // cut short
+  EXPECT_FALSE(SamplesCsvWriter::beginsWithSynced(csv, at_two));
+  EXPECT_FALSE(SamplesCsvWriter::beginsWithSynced(dir / "none.csv", at_two));
+}
+
 TEST(SamplesCsv, ResumeRejectsADifferentHeader) {
   const auto dir = freshDir("out");
   { std::ofstream(dir / "samples.csv") << "sample,other,status\n0,1,crossed\n"; }
