@@ -81,7 +81,7 @@ void MeshFlowField::init() {
 }
 
 std::size_t MeshFlowField::laneCacheColumns() const {
-  return mesh_->dimension() == 3 ? detail::lane_cache::columns(mesh_->hasDensity() ? 4 : 3) : 0;
+  return detail::lane_cache::columns(mesh_->hasDensity() ? 4 : 3);
 }
 
 void MeshFlowField::sample(const FlowQuery& q) const {
@@ -91,21 +91,32 @@ void MeshFlowField::sample(const FlowQuery& q) const {
   }
   // Lanes are located kChunk at a time (CellLocator::findBatch tests their hint cells together);
   // each lane's answer is the one it would get on its own, whatever the batch.
-  constexpr std::size_t kChunk = 64;
-  Location loc[kChunk];
-  std::int32_t no_hint[kChunk];
-  std::fill(no_hint, no_hint + kChunk, -1);
   const bool warm = q.cell && q.xi[0] && q.xi[1] && q.xi[2];  // Newton starts in and out
-  for (std::size_t i0 = 0; i0 < q.n; i0 += kChunk) {
-    const std::size_t nn = std::min(kChunk, q.n - i0);
-    const std::uint8_t* act = q.active ? q.active + i0 : nullptr;
-    const double* start[3];
-    if (warm)
-      for (int a = 0; a < 3; ++a) start[a] = q.xi[a] + i0;
-    locator_->findBatch(nn, q.x + i0, q.y + i0, q.z + i0, act, q.cell ? q.cell + i0 : no_hint, warm ? start : nullptr,
-                        loc);
-    for (std::size_t j = 0; j < nn; ++j)
-      if (!act || act[j]) store(q, i0 + j, loc[j], warm);
+  auto locate = [&](Location* loc, std::int32_t* no_hint, std::size_t chunk) {
+    std::fill(no_hint, no_hint + chunk, -1);
+    for (std::size_t i0 = 0; i0 < q.n; i0 += chunk) {
+      const std::size_t nn = std::min(chunk, q.n - i0);
+      const std::uint8_t* act = q.active ? q.active + i0 : nullptr;
+      const double* start[3];
+      if (warm)
+        for (int a = 0; a < 3; ++a) start[a] = q.xi[a] + i0;
+      locator_->findBatch(nn, q.x + i0, q.y + i0, q.z + i0, act, q.cell ? q.cell + i0 : no_hint,
+                          warm ? start : nullptr, loc);
+      for (std::size_t j = 0; j < nn; ++j)
+        if (!act || act[j]) store(q, i0 + j, loc[j], warm);
+    }
+  };
+  // (One point, as the integrator's lane-by-lane event and switch searches ask: a chunk of 64
+  // Locations to initialise took most of such a call.)
+  constexpr std::size_t kChunk = 64;
+  if (q.n == 1) {
+    Location loc[1];
+    std::int32_t no_hint[1];
+    locate(loc, no_hint, 1);
+  } else {
+    Location loc[kChunk];
+    std::int32_t no_hint[kChunk];
+    locate(loc, no_hint, kChunk);
   }
 }
 
@@ -117,6 +128,7 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
   using detail::V4;
   const UnstructuredMesh& m = *mesh_;
   const int comps = m.hasDensity() ? 4 : 3;
+  const bool planar = m.dimension() == 2;
   const std::size_t block_doubles = kPack * laneCacheColumns();
   const double owner = lc::ownerOf(id());
   // The lanes the cache does not settle, located together (findBatch packs their cells by type):
@@ -202,6 +214,7 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
     const double* pos[3] = {q.x + i, q.y + i, q.z + i};
     V4 pl[3], start[3], X[3];
     for (int a = 0; a < 3; ++a) pl[a] = loadLanes(pos[a], lanes) - M.X0[a];
+    if (planar) pl[2] = V4{};  // a 2D mesh: z = 0, as the locator takes it (X0's z is 0 there)
     // The lane's last answer in this cell moved by the inverse Jacobian there (Newton's first step,
     // without evaluating the map): one iteration fewer for a point a few % of a cell from the last.
     V4 pred[3], pc[3], Jinv[3][3] = {};
@@ -229,6 +242,7 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
       // it lies in the reference element (newtonStart's rule), else the centre.
       V4 given[3];
       for (int a = 0; a < 3; ++a) given[a] = loadLanes(q.xi[a] + i, lanes);
+      if (planar) given[2] = V4{};
       const B4 finite = (given[0] == given[0]) & (given[1] == given[1]) & (given[2] == given[2]);
       const B4 use = finite & (M.violation(given) <= 1e-6) & (~M.is_pyramid | (given[2] < 0.9));
       for (int a = 0; a < 3; ++a) start[a] = predicted ? pred[a] : use ? given[a] : detail::centreOf(M.kind, a);

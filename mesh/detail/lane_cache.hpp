@@ -9,7 +9,8 @@
 //   x(r, s, t) = X0 + A0 a + A1 b + A2 t + A3 g + A4 a t + A5 b t + A6 a b t,
 // the same monomials for any field interpolated with the cell's shape functions (thesis eqs
 // 3.1-3.28; the hexahedron uses all eight, a wedge drops ab and abt, a tetrahedron keeps the
-// linear ones, a pyramid is linear plus its rational term g). Only a lane that this cached test
+// linear ones, a pyramid is linear plus its rational term g). A 2D cell is the t = 0 base of the
+// tetrahedron (triangle) or hexahedron (quadrilateral) it extrudes to by z = t (laneCacheKind). Only a lane that this cached test
 // finds inside (Newton converged by newtonPacked's rules, or the direct inverse of an affine cell:
 // lane_cache::kAffine; inside by kInsideTol) takes its answer;
 // every other lane goes to CellLocator::findBatch: from the neighbour across the violated face
@@ -32,7 +33,7 @@ namespace icetraj::mesh::detail {
 /// a block at block[kPack * k + l]).
 namespace lane_cache {
 constexpr int kKey = 0;     // keyOf(cell) (0: empty; a zero-filled cache holds nothing)
-constexpr int kKind = 1;    // 0 hexahedron, 1 wedge, 2 pyramid, 3 tetrahedron
+constexpr int kKind = 1;    // 0 hexahedron, 1 wedge, 2 pyramid, 3 tetrahedron, 4 triangle, 5 quadrilateral
 constexpr int kSize = 2;    // the map's size (residual tolerance, as PackedMap::size)
 constexpr int kX0 = 3;      // node 0, 3 columns
 constexpr int kMap = 6;     // A[j][i] at kMap + 3 j + i, j = 0..6 (the monomials after the constant)
@@ -66,20 +67,27 @@ static_assert(kernel::kFlowCacheBlock == std::size_t(kPack), "a cache block is o
 
 /// The cell type of a cache kind (laneCacheKind's inverse).
 inline CellType cellTypeOfKind(int kind) {
-  static constexpr CellType kTypes[4] = {CellType::Hexahedron, CellType::Wedge, CellType::Pyramid, CellType::Tetra};
+  static constexpr CellType kTypes[6] = {CellType::Hexahedron, CellType::Wedge,    CellType::Pyramid,
+                                         CellType::Tetra,      CellType::Triangle, CellType::Quad};
   return kTypes[kind];
 }
 
-/// The cache kind of a cell type, or -1 (2D cells, lines: not cached).
+/// The cache kind of a cell type, or -1 (lines: not cached). A 2D cell is cached as the 3D cell
+/// it is the base of, extruded by a unit z (elements.hpp's LocalMap<Quad> does the same): a
+/// triangle as a tetrahedron's base, a quadrilateral as a hexahedron's, at t = 0, where their
+/// maps, shape functions and inside tests are the 2D cell's (lanes in a 2D mesh query z = 0).
 inline int laneCacheKind(CellType t) {
   switch (t) {
     case CellType::Hexahedron: return 0;
     case CellType::Wedge: return 1;
     case CellType::Pyramid: return 2;
     case CellType::Tetra: return 3;
+    case CellType::Triangle: return 4;
+    case CellType::Quad: return 5;
     default: return -1;
   }
 }
+inline bool isPlanarKind(int kind) { return kind >= 4; }
 
 /// The monomial coefficients (constant, then the seven of the form above) of the values f at the
 /// nodes of a cell of the given kind (elements.hpp's node order and shape functions).
@@ -109,10 +117,19 @@ inline void monomials(int kind, const double* f, double* m) {
       m[3] = f[4] - f[0];
       m[4] = f[0] - f[1] + f[2] - f[3];
       break;
-    default:  // tetrahedron: N0 = 1-r-s-t, N1 = r, N2 = s, N3 = t
+    case 3:  // tetrahedron: N0 = 1-r-s-t, N1 = r, N2 = s, N3 = t
       m[1] = f[1] - f[0];
       m[2] = f[2] - f[0];
       m[3] = f[3] - f[0];
+      break;
+    case 4:  // triangle: N0 = 1-r-s, N1 = r, N2 = s
+      m[1] = f[1] - f[0];
+      m[2] = f[2] - f[0];
+      break;
+    default:  // quadrilateral: N0 = (1-r)(1-s), N1 = r(1-s), N2 = rs, N3 = (1-r)s
+      m[1] = f[1] - f[0];
+      m[2] = f[3] - f[0];
+      m[4] = f[0] - f[1] + f[2] - f[3];
       break;
   }
 }
@@ -125,7 +142,7 @@ inline B4 invert3(const V4 (*J)[3], V4 (*Jinv)[3]);
 inline void fillLaneCache(const UnstructuredMesh& m, std::uint64_t field_id, std::int32_t c, int kind, int components, double* block,
                           int l) {
   using namespace lane_cache;
-  static constexpr int kNodesOf[4] = {8, 6, 5, 4};
+  static constexpr int kNodesOf[6] = {8, 6, 5, 4, 3, 4};
   const int n = kNodesOf[kind];
   const std::int32_t* nd = m.cellNodeSlots(c);
   double v[7][8];  // x, y, z, u, v, w, rho at the nodes
@@ -138,12 +155,16 @@ inline void fillLaneCache(const UnstructuredMesh& m, std::uint64_t field_id, std
   col(kOwner) = ownerOf(field_id);
   col(kKind) = kind;
   double size = 0;
+  const bool planar = isPlanarKind(kind);
   for (int i = 0; i < 3; ++i) {
     double mono[8];
     monomials(kind, v[i], mono);
+    if (planar && i == 2)  // z = t: the unit extrusion (the nodes' z, 0 in a 2D mesh, unused)
+      for (int j = 0; j < 8; ++j) mono[j] = j == 3 ? 1 : 0;
     col(kX0 + i) = mono[0];
     for (int j = 0; j < 7; ++j) col(kMap + 3 * j + i) = mono[j + 1];
-    for (int j = 0; j < 3; ++j) size = std::max(size, std::fabs(mono[j + 1]));  // the edges from node 0
+    for (int j = 0; j < (planar ? 2 : 3); ++j)  // the edges from node 0 (in the plane: LocalMap's size)
+      if (!(planar && i == 2)) size = std::max(size, std::fabs(mono[j + 1]));
   }
   col(kSize) = size;
   col(kJinv) = std::nan("");
@@ -203,7 +224,7 @@ struct CachedMap4 {
     for (int a = 0; a < 3; ++a) X0[a] = load4(block + kPack * (kX0 + a));
     kind = load4(block + kPack * kKind);
     size = load4(block + kPack * kSize);
-    is_hex = kind == 0, is_wedge = kind == 1, is_pyramid = kind == 2;
+    is_hex = (kind == 0) | (kind == 5), is_wedge = kind == 1, is_pyramid = kind == 2;  // (5: a quadrilateral)
     c = is_pyramid ? splat4(0.5) : V4{};
     k = is_pyramid ? splat4(1) : V4{};
     any_pyramid = any4(is_pyramid);
@@ -339,10 +360,11 @@ inline void fieldCached(const CachedMap4& M, const V4* X, int components, V4* f)
     fieldCached<3>(M, X, f);
 }
 
-/// The centre where Newton starts in a lane's cell when its last xi is unusable (kCentreOf).
+/// The centre where Newton starts in a lane's cell when its last xi is unusable (kCentreOf; t = 0
+/// for the 2D kinds).
 inline V4 centreOf(const V4& kind, int a) {
-  if (a == 2) return kind == 2 ? splat4(0.25) : kind == 3 ? splat4(0.25) : splat4(0.5);
-  return kind == 1 ? splat4(1.0 / 3) : kind == 3 ? splat4(0.25) : splat4(0.5);
+  if (a == 2) return kind >= 4 ? V4{} : kind == 2 ? splat4(0.25) : kind == 3 ? splat4(0.25) : splat4(0.5);
+  return kind == 1 ? splat4(1.0 / 3) : kind == 3 ? splat4(0.25) : kind == 4 ? splat4(1.0 / 3) : splat4(0.5);
 }
 
 }  // namespace icetraj::mesh::detail

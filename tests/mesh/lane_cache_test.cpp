@@ -148,15 +148,89 @@ struct Lanes {
   double& entry(int k, std::size_t i) { return cache[(i / 4) * 4 * columns + 4 * std::size_t(k) + i % 4]; }
 };
 
+// A 2D cell's entry (fillLaneCache) is the 3D cell it is the base of, extruded by a unit z: at
+// t = 0 its map, Jacobian and field are the triangle's or quadrilateral's, and its inside test
+// is theirs (clamped at 0 by the extrusion's own t >= 0).
+TEST(LaneCache, APlanarCellIsTheBaseOfItsExtrudedCell) {
+  RawMesh raw = planarMesh(6, 6, {0, 0, 0}, {1, 1, 0}, 0.2, 7);
+  addLinearField(raw, "U", 3, kA, kG, false);
+  const auto mesh = std::make_shared<const UnstructuredMesh>(buildMesh(raw, MeshOptions{}));
+  const UnstructuredMesh& m = *mesh;
+  const MeshFlowField field(mesh);
+  std::mt19937_64 rng(13);
+  int seen[2] = {};
+  for (std::int32_t c = 0; c < m.cellCount(); ++c) {
+    const CellType t = m.cellType(c);
+    const int kind = md::laneCacheKind(t);
+    ASSERT_TRUE(kind == 4 || kind == 5) << c;
+    ASSERT_EQ(md::cellTypeOfKind(kind), t);
+    ++seen[kind - 4];
+    std::vector<double> block(md::kPack * lc::columns(3), 0.0);
+    md::fillLaneCache(m, 1, c, kind, 3, block.data(), 0);
+    EXPECT_EQ(block[md::kPack * lc::kAffine], t == CellType::Triangle ? 1.0 : 0.0) << c;  // the quads are jittered
+    const md::CachedMap4 M(block.data());
+    double X[8][3];
+    for (int k = 0; k < nodeCount(t); ++k) {
+      const Vec3 x = m.node(m.cellNodes(c)[k]);
+      for (int a = 0; a < 3; ++a) X[k][a] = x[a];
+    }
+    for (int trial = 0; trial < 5; ++trial) {
+      double xi[3];
+      randomInside(t, rng, xi);
+      xi[2] = 0;
+      double x[3], J[3][3];
+      forwardMap(t, X, xi, x);
+      jacobian(t, X, xi, J);
+      const V4 X4[3] = {md::splat4(xi[0]), md::splat4(xi[1]), md::splat4(xi[2])};
+      V4 x4[3], J4[3][3];
+      M.eval(X4, x4, J4);
+      for (int a = 0; a < 3; ++a) EXPECT_NEAR(x4[a][0] + M.X0[a][0], a < 2 ? x[a] : 0.0, 1e-13) << c;
+      for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b) EXPECT_NEAR(J4[a][b][0], J[a][b], 1e-13) << c;
+      EXPECT_EQ(J4[0][2][0], 0.0);
+      EXPECT_EQ(J4[1][2][0], 0.0);
+      EXPECT_EQ(J4[2][0][0], 0.0);
+      EXPECT_EQ(J4[2][1][0], 0.0);
+      EXPECT_EQ(J4[2][2][0], 1.0);
+      V4 f[3];
+      md::fieldCached<3>(M, X4, f);
+      const Vec3 want = field.velocityAt({x[0], x[1], 0});
+      for (int a = 0; a < 3; ++a) EXPECT_NEAR(f[a][0], want[a], 1e-11) << c;
+      int face;
+      EXPECT_NEAR(M.violation(X4)[0], std::max(0.0, violation(t, xi, &face)), 1e-15) << c;
+      const double out[3] = {xi[0] + 0.7, xi[1] - 0.9, 0};
+      EXPECT_NEAR(M.violation(std::array<V4, 3>{md::splat4(out[0]), md::splat4(out[1]), V4{}}.data())[0],
+                  std::max(0.0, violation(t, out, &face)), 1e-15)
+          << c;
+    }
+  }
+  EXPECT_GT(seen[0], 10);  // triangles
+  EXPECT_GT(seen[1], 10);  // quadrilaterals
+}
+
 struct SamplingCase {
   BlockMix mix;
   bool density;
   std::size_t lanes;
-  double first_layer;  // > 0: boundary-layer cells of aspect ratio ~ 1 / (6 first_layer) at the wall
+  double first_layer;   // > 0: boundary-layer cells of aspect ratio ~ 1 / (6 first_layer) at the wall
+  bool planar = false;  // a 2D mesh of triangles and quadrilaterals instead (mix unused)
 };
 
-/// The mesh of a SamplingCase (6^3 blocks, jitter 0.15).
+/// The mesh of a SamplingCase (6^3 blocks, jitter 0.15; planar: 12 x 12 quads, half of them cut
+/// into triangles).
 std::shared_ptr<const UnstructuredMesh> samplingMesh(const SamplingCase& c) {
+  if (c.planar) {
+    RawMesh raw = planarMesh(12, 12, {0, 0, 0}, {1, 1, 0}, 0.15, 3);
+    addLinearField(raw, "U", 3, kA, kG, false);
+    MeshOptions o;
+    if (c.density) {
+      const double r0[1] = {1.1};
+      const double rg[1][3] = {{0.1, -0.05, 0.02}};
+      addLinearField(raw, "rho", 1, r0, rg, false);
+      o.density = "rho";
+    }
+    return std::make_shared<const UnstructuredMesh>(buildMesh(raw, o));
+  }
   if (c.first_layer <= 0) return mixedMesh(c.mix, 0.15, c.density);
   BlockSpec s;
   s.nx = s.ny = s.nz = 6;
@@ -181,10 +255,11 @@ TEST(LaneCache, SamplingWithTheCacheGivesWhatSamplingWithoutItGives) {
       {BlockMix::Pyramids, true, 203, 0},   {BlockMix::Tetrahedra, false, 203, 0},
       {BlockMix::Mixed, false, 601, 0},     {BlockMix::Hexahedra, false, 203, 1.0 / 6 / 200},
       {BlockMix::Mixed, false, 203, 1.0 / 6 / 50},
+      {BlockMix::Mixed, false, 203, 0, true},       {BlockMix::Mixed, true, 601, 0, true},
   };
   for (const SamplingCase& sc : cases) {
     SCOPED_TRACE(testing::Message() << "mix " << int(sc.mix) << " density " << sc.density << " lanes " << sc.lanes
-                                    << " first layer " << sc.first_layer);
+                                    << " first layer " << sc.first_layer << " planar " << sc.planar);
     const auto mesh = samplingMesh(sc);
     const MeshFlowField field(mesh);
     const std::size_t kN = sc.lanes;
@@ -195,9 +270,10 @@ TEST(LaneCache, SamplingWithTheCacheGivesWhatSamplingWithoutItGives) {
     std::vector<double> dx(kN), dy(kN), dz(kN);
     for (std::size_t i = 0; i < kN; ++i) {
       with.x[i] = U(rng), with.y[i] = U(rng), with.z[i] = sc.first_layer > 0 ? 0.02 * U(rng) : U(rng);
-      const double step = (i % 3 == 0 ? 0.3 : 0.04) / 6;  // of a cell: 30% or 4%
+      const double step = (i % 3 == 0 ? 0.3 : 0.04) / (sc.planar ? 12 : 6);  // of a cell: 30% or 4%
       dx[i] = step * D(rng), dy[i] = step * D(rng), dz[i] = step * D(rng);
       if (sc.first_layer > 0) dz[i] = -std::fabs(dz[i]) * 0.05;  // slowly down into the wall
+      if (sc.planar) with.z[i] = dz[i] = 0;
       with.active[i] = i % 17 != 5;
     }
     without.x = with.x, without.y = with.y, without.z = with.z, without.active = with.active;
