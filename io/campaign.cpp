@@ -1160,11 +1160,13 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
           resuming = fs::exists(csv);
           // The rows the checkpoint saw synced must still be the file's first bytes (a crash of
           // the machine keeps them; an edit, a copy over it or a damaged disk does not).
-          if (resuming && old.synced_bytes >= 0 &&
-              !SamplesCsvWriter::beginsWithSynced(csv, {old.synced_rows, old.synced_bytes, old.synced_digest}))
-            throw InputError(refuse + csv.string() + " no longer begins with the " + std::to_string(old.synced_rows) +
-                             " rows this campaign wrote and synced (its first " + std::to_string(old.synced_bytes) +
-                             " bytes differ: edited, or damaged?)" + over);
+          if (resuming && old.synced_bytes >= 0) {
+            const std::string why =
+                SamplesCsvWriter::syncedMismatch(csv, {old.synced_rows, old.synced_bytes, old.synced_digest});
+            if (!why.empty())
+              throw InputError(refuse + csv.string() + " no longer begins with the " + std::to_string(old.synced_rows) +
+                               " rows this campaign wrote and synced (" + why + ": edited, or damaged?)" + over);
+          }
         } else if (fs::exists(csv)) {
           throw InputError("cannot resume " + dir.string() + ": it has samples.csv but no checkpoint.json, so nothing "
                            "says which case and seed wrote it; run without --resume to start over");

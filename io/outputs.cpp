@@ -271,6 +271,7 @@ SamplesCsvWriter::SamplesCsvWriter(const fs::path& path, std::vector<std::string
   }
   file_ = std::fopen(path_.c_str(), write_header ? "wb" : "ab");
   if (!file_) throw Error(path_.string() + ": cannot open for writing: " + errnoText());
+  try {
   if (write_header) {
     append(header + "\n");
     // A new file: its folder's entry synced too, so that a crash of the machine cannot lose the
@@ -283,6 +284,10 @@ SamplesCsvWriter::SamplesCsvWriter(const fs::path& path, std::vector<std::string
     }
   }
   sync();  // the header, or the kept rows, on the disk: what synced() says from the start
+  } catch (...) {  // (no destructor runs for a constructor that throws)
+    std::fclose(std::exchange(file_, nullptr));
+    throw;
+  }
 }
 
 namespace {
@@ -362,12 +367,23 @@ std::uint64_t SamplesCsvWriter::fnv1a(std::string_view bytes, std::uint64_t dige
   return digest;
 }
 
-bool SamplesCsvWriter::beginsWithSynced(const fs::path& path, const Synced& s) {
+std::string SamplesCsvWriter::syncedMismatch(const fs::path& path, const Synced& s) {
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(path, ec);
   std::ifstream in(path, std::ios::binary);
-  if (!in || s.bytes < 0) return false;
-  std::string head(static_cast<std::size_t>(s.bytes), '\0');
-  in.read(head.data(), s.bytes);
-  return in.gcount() == s.bytes && fnv1a(head) == s.digest;
+  if (ec || !in) return "it cannot be read";
+  if (s.bytes < 0 || size < static_cast<std::uintmax_t>(s.bytes))
+    return "it holds " + std::to_string(size) + " bytes of those " + std::to_string(s.bytes);
+  // (in pieces: the file may be large, and s.bytes comes from a file too)
+  std::vector<char> buf(std::size_t(1) << 20);
+  std::uint64_t d = fnv1a({});
+  for (std::int64_t left = s.bytes; left > 0;) {
+    const auto n = static_cast<std::streamsize>(std::min<std::int64_t>(left, std::int64_t(buf.size())));
+    if (!in.read(buf.data(), n)) return "it cannot be read";
+    d = fnv1a(std::string_view(buf.data(), static_cast<std::size_t>(n)), d);
+    left -= n;
+  }
+  return d == s.digest ? "" : "its first " + std::to_string(s.bytes) + " bytes differ";
 }
 
 void SamplesCsvWriter::append(std::string_view text) {

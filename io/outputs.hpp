@@ -78,9 +78,9 @@ class SamplesCsvWriter {
   const Synced& synced() const { return synced_; }
   /// FNV-1a (64 bits) of bytes, continuing from digest (the offset basis: an empty text).
   static std::uint64_t fnv1a(std::string_view bytes, std::uint64_t digest = 0xcbf29ce484222325ULL);
-  /// Whether the file at path still begins with the bytes a sync recorded (s.bytes of them, whose
-  /// digest is s.digest); false for a shorter or unreadable file.
-  static bool beginsWithSynced(const std::filesystem::path& path, const Synced& s);
+  /// Why the file at path does not begin with the bytes a sync recorded (s.bytes of them, whose
+  /// digest is s.digest): "" when it does, else what differs (unreadable, shorter, other bytes).
+  static std::string syncedMismatch(const std::filesystem::path& path, const Synced& s);
   const std::filesystem::path& path() const { return path_; }
   /// The header line's column names.
   static std::vector<std::string> columns(const std::vector<std::string>& varied_keys,

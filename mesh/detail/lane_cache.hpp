@@ -58,8 +58,9 @@ constexpr int kNeighbours = 44;  // 6 columns
 constexpr int kOwner = 50;
 constexpr int kField = 51;   // F[c][j] at kField + 8 c + j, c = u, v, w (, rho), j = 0 constant, 1..7 as A
 inline double keyOf(std::int32_t c) { return double(c) + 1; }
-/// A field id as an exact double (ids count the fields made: far below 2^53).
-inline double ownerOf(std::uint64_t id) { return double(id); }
+/// A field id as an exact double, offset by 2^52 so that no other column's value (cells, kinds,
+/// flags: small integers) reads as one (ids count the fields made: far below 2^52).
+inline double ownerOf(std::uint64_t id) { return 0x1p52 + double(id); }
 /// Columns for a field of 3 (velocity) or 4 (and density) components.
 constexpr std::size_t columns(int components) { return std::size_t(kField + 8 * components); }
 }  // namespace lane_cache

@@ -1056,7 +1056,8 @@ TEST(CampaignResume, KeptRowsMustBeginWithTheSyncedOnes) {
   const std::string csv = slurp(d / "samples.csv");
   std::ofstream(d / "samples.csv", std::ios::binary | std::ios::trunc) << csv.substr(0, csv.size() / 3);
   const std::string e = inputErrorOf(c, o);
-  EXPECT_NE(e.find("samples.csv no longer begins with the 300 rows this campaign wrote and synced"), std::string::npos)
+  EXPECT_NE(e.find("samples.csv no longer begins with the 300 rows this campaign wrote and synced (it holds "),
+            std::string::npos)
       << e;
   EXPECT_NE(e.find("run without --resume to start over"), std::string::npos) << e;
   // A damaged record is a damaged checkpoint.

@@ -331,7 +331,7 @@ TEST(SamplesCsv, ResumeKeepsRowsAndCutsAnIncompleteOne) {
 }
 
 // synced() says what the last sync put on the disk: the rows, the bytes and their digest, which
-// beginsWithSynced() checks the file against (checkpoint.json keeps it for --resume).
+// syncedMismatch() checks the file against (checkpoint.json keeps it for --resume).
 TEST(SamplesCsv, SyncedSaysWhatTheDiskHolds) {
   const auto dir = freshDir("out");
   const Case c = twoDimCase(dir);
@@ -354,7 +354,7 @@ TEST(SamplesCsv, SyncedSaysWhatTheDiskHolds) {
     EXPECT_EQ(w.synced().rows, 3);
     EXPECT_EQ(w.synced().digest, SamplesCsvWriter::fnv1a(slurp(csv)));
   }
-  EXPECT_TRUE(SamplesCsvWriter::beginsWithSynced(csv, at_two));  // rows after it do not matter
+  EXPECT_EQ(SamplesCsvWriter::syncedMismatch(csv, at_two), "");  // rows after it do not matter
   // A resumed writer starts from the kept rows, synced.
   {
     SamplesCsvWriter w(c, SamplesCsvWriter::Mode::Resume);
@@ -364,10 +364,13 @@ TEST(SamplesCsv, SyncedSaysWhatTheDiskHolds) {
   std::string text = slurp(csv);
   text[text.find("\n1,") + 1] = '7';  // an edit of a synced row
   std::ofstream(csv, std::ios::binary | std::ios::trunc) << text;
-  EXPECT_FALSE(SamplesCsvWriter::beginsWithSynced(csv, at_two));
+  EXPECT_EQ(SamplesCsvWriter::syncedMismatch(csv, at_two), "its first " + std::to_string(at_two.bytes) + " bytes differ");
   std::ofstream(csv, std::ios::binary | std::ios::trunc) << text.substr(0, 20);  // cut short
-  EXPECT_FALSE(SamplesCsvWriter::beginsWithSynced(csv, at_two));
-  EXPECT_FALSE(SamplesCsvWriter::beginsWithSynced(dir / "none.csv", at_two));
+  EXPECT_EQ(SamplesCsvWriter::syncedMismatch(csv, at_two), "it holds 20 bytes of those " + std::to_string(at_two.bytes));
+  EXPECT_EQ(SamplesCsvWriter::syncedMismatch(dir / "none.csv", at_two), "it cannot be read");
+  // more bytes than any file holds (a damaged checkpoint): no attempt to read them
+  EXPECT_EQ(SamplesCsvWriter::syncedMismatch(csv, {3, std::int64_t(1) << 60, 0}),
+            "it holds 20 bytes of those " + std::to_string(std::int64_t(1) << 60));
 }
 
 TEST(SamplesCsv, ResumeRejectsADifferentHeader) {

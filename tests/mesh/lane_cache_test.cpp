@@ -332,37 +332,41 @@ TEST(LaneCache, SamplingWithTheCacheGivesWhatSamplingWithoutItGives) {
 // same bits, step after step (Newton's iteration and the predictor kept for the next query are
 // each lane's own).
 TEST(LaneCache, ALanesAnswersDoNotDependOnTheLanesBesideIt) {
-  const auto mesh = mixedMesh(BlockMix::Mixed, 0.15, false);
-  const MeshFlowField field(mesh);
-  constexpr std::size_t kN = 64;
-  Lanes alone(kN, field.laneCacheColumns()), mixed(2 * kN, field.laneCacheColumns());
-  std::mt19937_64 rng(21);
-  std::uniform_real_distribution<double> U(0.05, 0.95), D(-1, 1);
-  std::vector<double> d(3 * 2 * kN);
-  for (std::size_t i = 0; i < 2 * kN; ++i) {
-    mixed.x[i] = U(rng), mixed.y[i] = U(rng), mixed.z[i] = U(rng);
-    const double step = (i % 5 == 0 ? 0.3 : i % 2 ? 0.002 : 0.05) / 6;  // of a cell: 30%, 5%, 0.2%
-    for (int a = 0; a < 3; ++a) d[3 * i + a] = step * D(rng);
-  }
-  // lane k alone is lane 2k + 1 of the mixed set
-  for (std::size_t k = 0; k < kN; ++k)
-    alone.x[k] = mixed.x[2 * k + 1], alone.y[k] = mixed.y[2 * k + 1], alone.z[k] = mixed.z[2 * k + 1];
-  for (int step = 0; step < 60; ++step) {
-    alone.sample(field, true);
-    mixed.sample(field, true);
-    for (std::size_t k = 0; k < kN; ++k) {
-      const std::size_t i = 2 * k + 1;
-      SCOPED_TRACE(testing::Message() << "step " << step << " lane " << k);
-      ASSERT_EQ(alone.flag[k], mixed.flag[i]);
-      ASSERT_EQ(alone.u[k], mixed.u[i]);
-      ASSERT_EQ(alone.v[k], mixed.v[i]);
-      ASSERT_EQ(alone.w[k], mixed.w[i]);
-      for (int a = 0; a < 3; ++a) ASSERT_EQ(std::isnan(alone.xi[a * kN + k]) ? 0.0 : alone.xi[a * kN + k],
-                                            std::isnan(mixed.xi[a * 2 * kN + i]) ? 0.0 : mixed.xi[a * 2 * kN + i]);
-    }
+  for (const bool planar : {false, true}) {
+    SCOPED_TRACE(planar ? "2D mesh" : "3D mesh");
+    const auto mesh = samplingMesh({BlockMix::Mixed, false, 0, 0, planar});
+    const MeshFlowField field(mesh);
+    constexpr std::size_t kN = 64;
+    Lanes alone(kN, field.laneCacheColumns()), mixed(2 * kN, field.laneCacheColumns());
+    std::mt19937_64 rng(21);
+    std::uniform_real_distribution<double> U(0.05, 0.95), D(-1, 1);
+    std::vector<double> d(3 * 2 * kN);
     for (std::size_t i = 0; i < 2 * kN; ++i) {
-      mixed.x[i] += d[3 * i], mixed.y[i] += d[3 * i + 1], mixed.z[i] += d[3 * i + 2];
-      if (i % 2) alone.x[i / 2] = mixed.x[i], alone.y[i / 2] = mixed.y[i], alone.z[i / 2] = mixed.z[i];
+      mixed.x[i] = U(rng), mixed.y[i] = U(rng), mixed.z[i] = U(rng);
+      const double step = (i % 5 == 0 ? 0.3 : i % 2 ? 0.002 : 0.05) / 6;  // of a cell: 30%, 5%, 0.2%
+      for (int a = 0; a < 3; ++a) d[3 * i + a] = step * D(rng);
+      if (planar) mixed.z[i] = d[3 * i + 2] = 0;
+    }
+    // lane k alone is lane 2k + 1 of the mixed set
+    for (std::size_t k = 0; k < kN; ++k)
+      alone.x[k] = mixed.x[2 * k + 1], alone.y[k] = mixed.y[2 * k + 1], alone.z[k] = mixed.z[2 * k + 1];
+    for (int step = 0; step < 60; ++step) {
+      alone.sample(field, true);
+      mixed.sample(field, true);
+      for (std::size_t k = 0; k < kN; ++k) {
+        const std::size_t i = 2 * k + 1;
+        SCOPED_TRACE(testing::Message() << "step " << step << " lane " << k);
+        ASSERT_EQ(alone.flag[k], mixed.flag[i]);
+        ASSERT_EQ(alone.u[k], mixed.u[i]);
+        ASSERT_EQ(alone.v[k], mixed.v[i]);
+        ASSERT_EQ(alone.w[k], mixed.w[i]);
+        for (int a = 0; a < 3; ++a) ASSERT_EQ(std::isnan(alone.xi[a * kN + k]) ? 0.0 : alone.xi[a * kN + k],
+                                              std::isnan(mixed.xi[a * 2 * kN + i]) ? 0.0 : mixed.xi[a * 2 * kN + i]);
+      }
+      for (std::size_t i = 0; i < 2 * kN; ++i) {
+        mixed.x[i] += d[3 * i], mixed.y[i] += d[3 * i + 1], mixed.z[i] += d[3 * i + 2];
+        if (i % 2) alone.x[i / 2] = mixed.x[i], alone.y[i / 2] = mixed.y[i], alone.z[i / 2] = mixed.z[i];
+      }
     }
   }
 }
@@ -407,12 +411,12 @@ TEST(LaneCache, FieldsMadeMillionsApartDoNotShareEntries) {
   for (std::uint64_t k = 0; f1.id() + apart > ik::UniformFlow({0, 0, 0}).id() + 1; ++k) ASSERT_LT(k, apart);
   const MeshFlowField f2{buildMesh(raw2)};
   ASSERT_EQ(f2.id() - f1.id(), apart);  // (ids count the fields made, one at a time here)
-  Lanes L(8, f1.laneCacheColumns());
-  for (std::size_t i = 0; i < 8; ++i) L.x[i] = 0.1 + 0.1 * double(i), L.y[i] = 0.4, L.z[i] = 0.6;
+  Lanes L(7, f1.laneCacheColumns());  // (7: a last block of fewer lanes, tested lane by lane, too)
+  for (std::size_t i = 0; i < 7; ++i) L.x[i] = 0.1 + 0.1 * double(i), L.y[i] = 0.4, L.z[i] = 0.6;
   L.sample(f1, true);
   L.sample(f1, true);
   L.sample(f2, true);
-  for (std::size_t i = 0; i < 8; ++i) {
+  for (std::size_t i = 0; i < 7; ++i) {
     const Vec3 want = f2.velocityAt({L.x[i], L.y[i], L.z[i]});
     EXPECT_NEAR(L.u[i], want[0], 1e-11) << i;
     EXPECT_NEAR(L.v[i], want[1], 1e-11) << i;
