@@ -5,7 +5,8 @@
 //       the traversal alone, without the cell tests (and, for scale, the machine's latency of one
 //       dependent load in buffers of 1 to 256 MiB),
 //   (c) brute force over all cells (the thesis' search; a few points per iteration),
-// the 6-DOF kernel's ns per particle-step in the mesh flowfield versus a uniform one, the misses
+// the 6-DOF kernel's ns per particle-step in the mesh flowfield versus a uniform one (and the
+// 3-DOF kernel's in a 2D mesh), the misses
 // against the brute-force reference (adversarial points, boundary-layer cells of aspect ratio
 // 1000, just outside), and the memory per cell of the mesh and the BVH.
 //
@@ -207,6 +208,61 @@ void BM_Kernel6Dof(benchmark::State& st) {
       benchmark::Counter(double(steps) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// The 3-DOF kernel (flat_plate_empirical, the thesis' 2D cases) in a 2D mesh flowfield versus
+// the same field uniform: ns per particle-step, 1024 lanes, re-armed when they finish. The mesh:
+// 400 x 400 jittered quads on the unit square, about half cut into triangles (240k cells), with
+// the block fixture's linear velocity (its x-y part).
+void BM_Kernel3Dof2D(benchmark::State& st) {
+  static const std::shared_ptr<const im::UnstructuredMesh> mesh = [] {
+    im::RawMesh raw = im::planarMesh(400, 400, {0, 0, 0}, {1, 1, 0}, 0.15, 1);
+    double g[3][3] = {};
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) g[i][j] = icetraj::bench::kFieldG[i][j];
+    const double a[3] = {icetraj::bench::kFieldA[0], icetraj::bench::kFieldA[1], 0};
+    im::addLinearField(raw, "U", 3, a, g, false);
+    return std::make_shared<const im::UnstructuredMesh>(im::buildMesh(raw, im::MeshOptions{}));
+  }();
+  static const im::MeshFlowField field(mesh);
+  const bool on_mesh = st.range(0) == 1;
+  const ik::UniformFlow uniform({icetraj::bench::kFieldA[0], icetraj::bench::kFieldA[1], 0});
+  const ik::FlowField& flow = on_mesh ? static_cast<const ik::FlowField&>(field) : uniform;
+  ik::IntegratorConfig cfg;
+  cfg.model = ik::Model::Dof3;
+  cfg.aero = ik::AeroModel::FlatPlateEmpirical;
+  cfg.dt = 1e-4;
+  cfg.t_max = 10;
+  cfg.gravity = {0, -9.80665, 0};
+  const ik::Integrator integ(cfg, flow);
+  constexpr std::size_t kLanes = 1024;
+  ik::ParticleBatch b(ik::Model::Dof3, kLanes);
+  ik::FragmentParams p;
+  p.mass = 0.05;
+  p.area = 0.01;
+  p.chord = 0.05;
+  p.inertia = {{{4e-5, 0, 0}, {0, 4e-5, 0}, {0, 0, 8e-5}}};  // (3-DOF: inertia[1][1])
+  p.damping = {1e-4, 1e-4, 1e-4};
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  auto arm = [&](std::size_t i) {
+    ik::FragmentState s;
+    s.position = {0.1 + 0.3 * U(rng), 0.2 + 0.6 * U(rng), 0};
+    s.delta = 3.0 * U(rng);  // the plate's angle about z
+    b.set(i, s, p);
+  };
+  for (std::size_t i = 0; i < kLanes; ++i) arm(i);
+  std::int64_t steps = 0;
+  for (auto _ : st) {
+    integ.step(b);
+    steps += std::int64_t(kLanes);
+    for (std::size_t i = 0; i < kLanes; ++i)
+      if (b.status(i) != ik::Status::Active) arm(i);
+  }
+  st.SetItemsProcessed(steps);
+  st.counters["ns_per_particle_step"] =
+      benchmark::Counter(double(steps) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  if (on_mesh) st.counters["cells"] = double(mesh->cellCount());
+}
+
 // Misses against the brute-force reference: find() (walk from a neighbouring cell, BVH fallback)
 // and both BVH traversals, on a boundary-layer mesh (first layer 1/1000 of the cell width) at
 // vertices, edge midpoints, face centroids, random points in the first layers, and points just
@@ -276,5 +332,6 @@ BENCHMARK(BM_BvhTraversalOnly);
 BENCHMARK(BM_MemoryLatency)->Arg(1)->Arg(4)->Arg(16)->Arg(256);
 BENCHMARK(BM_BruteForce)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Kernel6Dof)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Kernel3Dof2D)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MissCount)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
