@@ -121,14 +121,23 @@ void MeshFlowField::sample(const FlowQuery& q) const {
 }
 
 void MeshFlowField::sampleCached(const FlowQuery& q) const {
+  // (the map type once per call, not per lane: a 2D mesh holds only 2D cells)
+  if (mesh_->dimension() == 2)
+    sampleCachedT<detail::CachedMap2>(q);
+  else
+    sampleCachedT<detail::CachedMap4>(q);
+}
+
+template <class Map>
+void MeshFlowField::sampleCachedT(const FlowQuery& q) const {
   namespace lc = detail::lane_cache;
+  constexpr int D = Map::kDim;  // 2: r, s (the extrusion's t is 0)
   using detail::B4;
   using detail::kPack;
   using detail::loadLanes;
   using detail::V4;
   const UnstructuredMesh& m = *mesh_;
   const int comps = m.hasDensity() ? 4 : 3;
-  const bool planar = m.dimension() == 2;
   const std::size_t block_doubles = kPack * laneCacheColumns();
   const double owner = lc::ownerOf(id());
   // The lanes the cache does not settle, located together (findBatch packs their cells by type):
@@ -208,21 +217,20 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
         if (!hit[l] && (!q.active || q.active[il])) defer(il, q.cell[il], true);
       }
     if (!detail::any4(hit)) continue;
-    const detail::CachedMap4 M(block);
+    const Map M(block);
     // Newton from the lane's last xi where it lies in the reference element (newtonStart's rule;
-    // the pyramid's not near its apex), else from the centre.
+    // the pyramid's not near its apex), else from the centre. (2D: the components past D stay 0.)
     const double* pos[3] = {q.x + i, q.y + i, q.z + i};
-    V4 pl[3], start[3], X[3];
-    for (int a = 0; a < 3; ++a) pl[a] = loadLanes(pos[a], lanes) - M.X0[a];
-    if (planar) pl[2] = V4{};  // a 2D mesh: z = 0, as the locator takes it (X0's z is 0 there)
+    V4 pl[3] = {}, start[3] = {}, X[3] = {};
+    for (int a = 0; a < D; ++a) pl[a] = loadLanes(pos[a], lanes) - M.X0[a];
     // The lane's last answer in this cell moved by the inverse Jacobian there (Newton's first step,
     // without evaluating the map): one iteration fewer for a point a few % of a cell from the last.
-    V4 pred[3], pc[3], Jinv[3][3] = {};
-    for (int a = 0; a < 3; ++a) pc[a] = detail::load4(block + kPack * (lc::kPLast + a)) - M.X0[a];
+    V4 pred[3] = {}, pc[3] = {}, Jinv[3][3] = {};
+    for (int a = 0; a < D; ++a) pc[a] = detail::load4(block + kPack * (lc::kPLast + a)) - M.X0[a];
     V4 move{};
-    for (int a = 0; a < 3; ++a) {
+    for (int a = 0; a < D; ++a) {
       V4 d{};
-      for (int b = 0; b < 3; ++b) d += detail::load4(block + kPack * (lc::kJinv + 3 * a + b)) * (pl[b] - pc[b]);
+      for (int b = 0; b < D; ++b) d += detail::load4(block + kPack * (lc::kJinv + 3 * a + b)) * (pl[b] - pc[b]);
       pred[a] = detail::load4(block + kPack * (lc::kXiLast + a)) + d;
       move = detail::max4(move, detail::abs4(d));
     }
@@ -233,19 +241,19 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
     // lanes beside them do.
     const B4 affine = detail::load4(block + kPack * lc::kAffine) != 0;
     const B4 newton = hit & ~affine;
-    const B4 predicted = ((move < 0.5) & (pred[0] == pred[0]) & (pred[1] == pred[1]) & (pred[2] == pred[2]) &
-                          (~M.is_pyramid | (pred[2] < 0.9))) |
-                         affine;
-    for (int a = 0; a < 3; ++a) start[a] = pred[a];
+    B4 predicted = (move < 0.5) & (pred[0] == pred[0]) & (pred[1] == pred[1]) & (pred[2] == pred[2]);
+    if constexpr (D == 3) predicted &= ~M.is_pyramid | (pred[2] < 0.9);
+    predicted |= affine;
+    for (int a = 0; a < D; ++a) start[a] = pred[a];
     if (!(predicted[0] & predicted[1] & predicted[2] & predicted[3])) {
       // No prediction (the cell just entered; a pyramid's near its apex): the lane's last xi where
       // it lies in the reference element (newtonStart's rule), else the centre.
-      V4 given[3];
-      for (int a = 0; a < 3; ++a) given[a] = loadLanes(q.xi[a] + i, lanes);
-      if (planar) given[2] = V4{};
+      V4 given[3] = {};
+      for (int a = 0; a < D; ++a) given[a] = loadLanes(q.xi[a] + i, lanes);
       const B4 finite = (given[0] == given[0]) & (given[1] == given[1]) & (given[2] == given[2]);
-      const B4 use = finite & (M.violation(given) <= 1e-6) & (~M.is_pyramid | (given[2] < 0.9));
-      for (int a = 0; a < 3; ++a) start[a] = predicted ? pred[a] : use ? given[a] : detail::centreOf(M.kind, a);
+      B4 use = finite & (M.violation(given) <= 1e-6);
+      if constexpr (D == 3) use &= ~M.is_pyramid | (given[2] < 0.9);
+      for (int a = 0; a < D; ++a) start[a] = predicted ? pred[a] : use ? given[a] : detail::centreOf(M.kind, a);
     }
     // An affine lane's answer counts as converged unless the point is far from the cell (beyond
     // kFarStep in xi), where Newton's first step would have failed: such a lane is located again
@@ -253,11 +261,20 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
     const B4 near = detail::maxAbs3(pred) <= detail::kFarStep;
     B4 converged = hit & near;
     if (detail::any4(newton)) {
-      const B4 newton_converged = detail::newtonCached(M, pl, start, newton, X, Jinv);
-      for (int a = 0; a < 3; ++a) X[a] = affine ? pred[a] : X[a];
+      V4(*J3)[3] = Jinv;
+      B4 newton_converged;
+      if constexpr (D == 3) {
+        newton_converged = detail::newtonCached(M, pl, start, newton, X, J3);
+      } else {
+        V4 J2[2][2];
+        newton_converged = detail::newtonCached(M, pl, start, newton, X, J2);
+        for (int a = 0; a < 2; ++a)
+          for (int b = 0; b < 2; ++b) Jinv[a][b] = J2[a][b];
+      }
+      for (int a = 0; a < D; ++a) X[a] = affine ? pred[a] : X[a];
       converged = affine ? converged : newton_converged;
     } else {
-      for (int a = 0; a < 3; ++a) X[a] = pred[a];  // all affine: no Newton (a tetrahedral mesh)
+      for (int a = 0; a < D; ++a) X[a] = pred[a];  // all affine: no Newton (a tetrahedral mesh)
     }
     V4 violation, f[4];
     const B4 ok = detail::insideCached(M, X, &violation);
@@ -272,10 +289,10 @@ void MeshFlowField::sampleCached(const FlowQuery& q) const {
       auto keep = [&](int k, V4 v) {
         detail::store4(block + kPack * k, every ? v : renew ? v : detail::load4(block + kPack * k));
       };
-      for (int a = 0; a < 3; ++a) {
+      for (int a = 0; a < D; ++a) {
         keep(lc::kXiLast + a, X[a]);
         keep(lc::kPLast + a, pl[a] + M.X0[a]);
-        for (int b = 0; b < 3; ++b) keep(lc::kJinv + 3 * a + b, Jinv[a][b]);
+        for (int b = 0; b < D; ++b) keep(lc::kJinv + 3 * a + b, Jinv[a][b]);
       }
     }
     if (all) {

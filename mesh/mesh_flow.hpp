@@ -95,6 +95,8 @@ class MeshFlowField final : public kernel::FlowField {
   // sample() with q.cache: lanes still in their cached cell are settled from the cache, four at a
   // time; the others are located as without it, and their new cell cached.
   void sampleCached(const kernel::FlowQuery& q) const;
+  template <class Map>  // detail::CachedMap4 (3D meshes) or CachedMap2 (2D)
+  void sampleCachedT(const kernel::FlowQuery& q) const;
   // lane i's answer into q; keep_xi: q carries Newton starts (FlowQuery::xi) to update
   void store(const kernel::FlowQuery& q, std::size_t i, const Location& L, bool keep_xi) const;
   std::shared_ptr<const UnstructuredMesh> mesh_;

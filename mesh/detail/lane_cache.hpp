@@ -215,6 +215,7 @@ inline V4 loadLanes(const double* p, int lanes) {
 
 /// Four contiguous lanes' cached cells: the form above with per-lane coefficients.
 struct CachedMap4 {
+  static constexpr int kDim = 3;
   const double* block;  // the cache block: the map coefficients are read from it where used
   V4 X0[3], kind, size, c, k;
   B4 is_hex, is_wedge, is_pyramid;
@@ -355,6 +356,113 @@ inline void fieldCached(const CachedMap4& M, const V4* X, V4* f) {
   }
 }
 inline void fieldCached(const CachedMap4& M, const V4* X, int components, V4* f) {
+  if (components == 4)
+    fieldCached<4>(M, X, f);
+  else
+    fieldCached<3>(M, X, f);
+}
+
+/**
+ * Four contiguous lanes' cached 2D cells (a 2D mesh: triangles and quadrilaterals), the extruded
+ * entry's x and y rows at t = 0: x = X0 + A0 r + A1 s + A3 rs (A3 = 0 for a triangle). The same
+ * entries as CachedMap4 reads, with the extrusion's trivial t row and column left out of Newton,
+ * the inside test and the field (a 2D mesh's lanes all take this path: a lane's bits stay its own).
+ */
+struct CachedMap2 {
+  static constexpr int kDim = 2;
+  const double* block;
+  V4 X0[2], kind, size;
+  B4 is_quad;
+  explicit CachedMap2(const double* cache_block) : block(cache_block) {
+    using namespace lane_cache;
+    for (int a = 0; a < 2; ++a) X0[a] = load4(block + kPack * (kX0 + a));
+    kind = load4(block + kPack * kKind);
+    size = load4(block + kPack * kSize);
+    is_quad = kind == 5;
+  }
+  V4 A(int j, int i) const { return load4(block + kPack * (lane_cache::kMap + 3 * j + i)); }
+  void eval(const V4* xi, V4* x, V4 (*J)[2]) const {
+    const V4 r = xi[0], s = xi[1], rs = r * s;
+    for (int i = 0; i < 2; ++i) {
+      x[i] = (A(0, i) * r + A(1, i) * s) + A(3, i) * rs;
+      J[i][0] = A(0, i) + A(3, i) * s;
+      J[i][1] = A(1, i) + A(3, i) * r;
+    }
+  }
+  /// elements.hpp's triangle and quadrilateral violation() (their values).
+  V4 violation(const V4* xi) const {
+    const V4 r = xi[0], s = xi[1];
+    const V4 high = is_quad ? max4(r - 1, s - 1) : r + s - 1;
+    return max4(max4(-r, -s), high);
+  }
+};
+
+/// The inverse of a 2x2 J, and whether J is regular by invert3's test (the extruded 3x3 J's
+/// third column is the unit t, so its determinant and column lengths are the 2x2 ones).
+inline B4 invert2(const V4 (*J)[2], V4 (*Jinv)[2]) {
+  const V4 det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+  const V4 inv = 1.0 / det;
+  Jinv[0][0] = J[1][1] * inv;
+  Jinv[0][1] = -J[0][1] * inv;
+  Jinv[1][0] = -J[1][0] * inv;
+  Jinv[1][1] = J[0][0] * inv;
+  const V4 n0 = J[0][0] * J[0][0] + J[1][0] * J[1][0];
+  const V4 n1 = J[0][1] * J[0][1] + J[1][1] * J[1][1];
+  return det * det > 1e-28 * n0 * n1;
+}
+
+/// newtonCached for 2D cells: the same stopping rules, lane by lane, in r and s.
+[[gnu::always_inline]] inline B4 newtonCached(const CachedMap2& M, const V4* P, const V4* start, B4 lanes, V4* X,
+                                              V4 (*Jinv)[2]) {
+  constexpr double kRunning = 0, kConverged = 1, kFailed = 2;
+  for (int a = 0; a < 2; ++a) X[a] = start[a];
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b) Jinv[a][b] = V4{};
+  V4 state = lanes ? splat4(kRunning) : splat4(kFailed);
+  const V4 res_tol = 1e-14 * M.size;
+  for (int it = 1; it <= elements::kNewtonMaxIter; ++it) {
+    V4 x[2], J[2][2], Jnew[2][2];
+    M.eval(X, x, J);
+    const B4 regular = invert2(J, Jnew);
+    const B4 run = state == kRunning;
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) Jinv[a][b] = run ? Jnew[a][b] : Jinv[a][b];
+    const V4 r[2] = {P[0] - x[0], P[1] - x[1]};
+    V4 dxi[2];
+    for (int a = 0; a < 2; ++a) dxi[a] = Jnew[a][0] * r[0] + Jnew[a][1] * r[1];
+    const V4 res = max4(abs4(r[0]), abs4(r[1]));
+    const V4 step = max4(abs4(dxi[0]), abs4(dxi[1]));
+    const B4 small_res = res <= res_tol;
+    const B4 update = run & ~small_res & regular;
+    for (int a = 0; a < 2; ++a) X[a] = update ? X[a] + dxi[a] : X[a];
+    const V4 sum = abs4(X[0]) + abs4(X[1]);
+    const V4 after_step = step < elements::kNewtonTol   ? splat4(kConverged)
+                          : it == 1 && step > kFarStep  ? splat4(kFailed)
+                          : sum < 1e3                   ? splat4(kRunning)
+                                                        : splat4(kFailed);
+    const V4 next = small_res ? splat4(kConverged) : regular ? after_step : splat4(kFailed);
+    state = run ? next : state;
+    if (!any4(state == kRunning)) break;
+  }
+  return state == kConverged;
+}
+
+inline B4 insideCached(const CachedMap2& M, const V4* X, V4* violation) {
+  *violation = M.violation(X);
+  return (*violation <= elements::kInsideTol) & (X[0] == X[0]) & (X[1] == X[1]);
+}
+
+/// The field of a cache block's 2D lanes at (r, s): F0 + F1 r + F2 s + F4 rs (the entry's
+/// monomials; the t terms are 0).
+template <int components>
+inline void fieldCached(const CachedMap2& M, const V4* X, V4* f) {
+  const V4 r = X[0], s = X[1], rs = r * s;
+  for (int c = 0; c < components; ++c) {
+    const double* F = M.block + kPack * (lane_cache::kField + 8 * c);
+    f[c] = (load4(F) + load4(F + kPack) * r) + (load4(F + 2 * kPack) * s + load4(F + 4 * kPack) * rs);
+  }
+}
+inline void fieldCached(const CachedMap2& M, const V4* X, int components, V4* f) {
   if (components == 4)
     fieldCached<4>(M, X, f);
   else
