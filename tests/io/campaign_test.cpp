@@ -196,6 +196,50 @@ TEST(CampaignDeterminism, SamplesCsvByteIdentical) {
   fs::remove_all(a.parent_path());
 }
 
+// The same in a 2D mesh flowfield, whose lanes share the vectors of the lane cache and whose
+// tumbling 3-DOF plates switch aerodynamic pieces (the lane-by-lane searches): every sample the
+// same bits whatever the threads and the lanes per thread.
+TEST(CampaignDeterminism, InA2DMeshWhateverThreadsAndBatchSize) {
+  const fs::path dir = freshDir("det_mesh2d");
+  mesh::RawMesh raw = mesh::planarMesh(40, 40, {-1, -1, 0}, {3, 1, 0}, 0.15, 3);
+  const double a[3] = {60, 0, 0};
+  const double G[3][3] = {{2, -3, 0}, {4, 1, 0}, {0, 0, 0}};
+  mesh::addLinearField(raw, "U", 3, a, G, false);
+  writeVtu((dir / "field.vtu").string(), raw);
+  const std::string text = "units: si\nmodel: 3dof\nflowfield: {type: mesh, file: " + (dir / "field.vtu").string() +
+                           R"yaml(, outside: stop}
+gravity: [0, -9.80665, 0]
+fragment: {shape: square_plate, length: 0.05, thickness: 0.005}
+aero: {model: flat_plate_empirical, damping: 0.001}
+release: {position: [0, 0, 0], orientation: 30 deg}
+integration: {dt: 1e-4, t_max: 0.2}
+stop: {plane: {axis: x, at: 2.5}}
+targets: [{name: strip, circle: {center: [2.5, 0, 0], diameter: 0.4}}]
+monte_carlo:
+  samples: 300
+  seed: 3
+  vary:
+    release.orientation: {uniform: [0 deg, 180 deg]}
+    release.position[1]: {uniform: [-0.3, 0.3]}
+output: {trajectories: 0, plots: false, dir: )yaml" + (dir / "out").string() + "}\n";
+  const Case c = parseCase(text, (dir / "case.yaml").string());
+  const CampaignResult ref = runCampaign(c, memoryOnly(1, 16));
+  ASSERT_EQ(ref.samples.size(), 300u);
+  int crossed = 0;
+  for (const auto& r : ref.samples) crossed += r.status == ik::Status::Crossed;
+  EXPECT_GT(crossed, 200);  // a meaningful comparison: most samples reach the plane
+  for (const auto& cf : {std::pair<int, std::size_t>{2, 16}, {2, 1024}, {1, 7}}) {
+    const CampaignResult r = runCampaign(c, memoryOnly(cf.first, cf.second));
+    ASSERT_EQ(r.samples.size(), ref.samples.size());
+    int bad = 0;
+    for (std::size_t i = 0; i < r.samples.size(); ++i) {
+      const auto same = sameSample(r.samples[i], ref.samples[i]);
+      if (!same && ++bad <= 3) ADD_FAILURE() << same.message() << " (threads " << cf.first << ", batch " << cf.second << ")";
+    }
+    EXPECT_EQ(bad, 0);
+  }
+}
+
 // ---- trajectories' memory ---------------------------------------------------------------------
 
 // The recorded trajectories are kept in memory until the outputs: past their budget the campaign
