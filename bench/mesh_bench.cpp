@@ -164,6 +164,24 @@ void BM_BruteForce(benchmark::State& st) {
   st.counters["cells"] = f.mesh->cellCount();
 }
 
+/// The kernel benchmarks' loop: arm every lane, then step the batch, re-arming the lanes that
+/// finished; reports ns per particle-step.
+template <class Arm>
+void stepAndRearm(benchmark::State& st, const ik::Integrator& integ, ik::ParticleBatch& b, std::size_t lanes,
+                  Arm&& arm) {
+  for (std::size_t i = 0; i < lanes; ++i) arm(i);
+  std::int64_t steps = 0;
+  for (auto _ : st) {
+    integ.step(b);
+    steps += std::int64_t(lanes);
+    for (std::size_t i = 0; i < lanes; ++i)
+      if (b.status(i) != ik::Status::Active) arm(i);
+  }
+  st.SetItemsProcessed(steps);
+  st.counters["ns_per_particle_step"] =
+      benchmark::Counter(double(steps) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 // The 6-DOF kernel (flat_plate_6dof) in the mesh flowfield versus the same field uniform:
 // ns per particle-step (4 flowfield queries each), 1024 lanes, re-armed when they finish.
 void BM_Kernel6Dof(benchmark::State& st) {
@@ -195,17 +213,7 @@ void BM_Kernel6Dof(benchmark::State& st) {
     s.q = {std::cos(a), std::sin(a) * 0.6, std::sin(a) * 0.8, 0};
     b.set(i, s, p);
   };
-  for (std::size_t i = 0; i < kLanes; ++i) arm(i);
-  std::int64_t steps = 0;
-  for (auto _ : st) {
-    integ.step(b);
-    steps += std::int64_t(kLanes);
-    for (std::size_t i = 0; i < kLanes; ++i)
-      if (b.status(i) != ik::Status::Active) arm(i);
-  }
-  st.SetItemsProcessed(steps);
-  st.counters["ns_per_particle_step"] =
-      benchmark::Counter(double(steps) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  stepAndRearm(st, integ, b, kLanes, arm);
 }
 
 // The 3-DOF kernel (flat_plate_empirical, the thesis' 2D cases) in a 2D mesh flowfield versus
@@ -249,17 +257,7 @@ void BM_Kernel3Dof2D(benchmark::State& st) {
     s.delta = 3.0 * U(rng);  // the plate's angle about z
     b.set(i, s, p);
   };
-  for (std::size_t i = 0; i < kLanes; ++i) arm(i);
-  std::int64_t steps = 0;
-  for (auto _ : st) {
-    integ.step(b);
-    steps += std::int64_t(kLanes);
-    for (std::size_t i = 0; i < kLanes; ++i)
-      if (b.status(i) != ik::Status::Active) arm(i);
-  }
-  st.SetItemsProcessed(steps);
-  st.counters["ns_per_particle_step"] =
-      benchmark::Counter(double(steps) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  stepAndRearm(st, integ, b, kLanes, arm);
   if (on_mesh) st.counters["cells"] = double(mesh->cellCount());
 }
 

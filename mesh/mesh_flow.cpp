@@ -225,7 +225,7 @@ void MeshFlowField::sampleCachedT(const FlowQuery& q) const {
     for (int a = 0; a < D; ++a) pl[a] = loadLanes(pos[a], lanes) - M.X0[a];
     // The lane's last answer in this cell moved by the inverse Jacobian there (Newton's first step,
     // without evaluating the map): one iteration fewer for a point a few % of a cell from the last.
-    V4 pred[3] = {}, pc[3] = {}, Jinv[3][3] = {};
+    V4 pred[3] = {}, pc[3] = {}, Jinv[D][D] = {};
     for (int a = 0; a < D; ++a) pc[a] = detail::load4(block + kPack * (lc::kPLast + a)) - M.X0[a];
     V4 move{};
     for (int a = 0; a < D; ++a) {
@@ -261,16 +261,7 @@ void MeshFlowField::sampleCachedT(const FlowQuery& q) const {
     const B4 near = detail::maxAbs3(pred) <= detail::kFarStep;
     B4 converged = hit & near;
     if (detail::any4(newton)) {
-      V4(*J3)[3] = Jinv;
-      B4 newton_converged;
-      if constexpr (D == 3) {
-        newton_converged = detail::newtonCached(M, pl, start, newton, X, J3);
-      } else {
-        V4 J2[2][2];
-        newton_converged = detail::newtonCached(M, pl, start, newton, X, J2);
-        for (int a = 0; a < 2; ++a)
-          for (int b = 0; b < 2; ++b) Jinv[a][b] = J2[a][b];
-      }
+      const B4 newton_converged = detail::newtonCached(M, pl, start, newton, X, Jinv);
       for (int a = 0; a < D; ++a) X[a] = affine ? pred[a] : X[a];
       converged = affine ? converged : newton_converged;
     } else {

@@ -136,6 +136,17 @@ inline void monomials(int kind, const double* f, double* m) {
 }
 
 inline B4 invert3(const V4 (*J)[3], V4 (*Jinv)[3]);
+inline B4 invert2(const V4 (*J)[2], V4 (*Jinv)[2]);
+/// newtonCached's inverse and norm by the map's dimension.
+inline B4 invertJacobian(const V4 (*J)[3], V4 (*Jinv)[3]) { return invert3(J, Jinv); }
+inline B4 invertJacobian(const V4 (*J)[2], V4 (*Jinv)[2]) { return invert2(J, Jinv); }
+template <int D>
+inline V4 maxAbs(const V4* v) {
+  if constexpr (D == 3)
+    return maxAbs3(v);
+  else
+    return max4(abs4(v[0]), abs4(v[1]));
+}
 
 /// Fills lane l (0..kPack) of a cache block with cell c (kind = laneCacheKind of its type, >= 0)
 /// for the field with the given id (FlowField::id);
@@ -300,30 +311,36 @@ inline B4 invert3(const V4 (*J)[3], V4 (*Jinv)[3]) {
  * depend on the lanes beside it. Returns the lanes that converged (a lane mask); X is the last
  * iterate, Jinv the inverse Jacobian of the lane's last step (for the next query's predictor).
  */
-[[gnu::always_inline]] inline B4 newtonCached(const CachedMap4& M, const V4* P, const V4* start, B4 lanes, V4* X,
-                                              V4 (*Jinv)[3]) {
+template <class Map>  // CachedMap4, or CachedMap2 (below) in r and s
+[[gnu::always_inline]] inline B4 newtonCached(const Map& M, const V4* P, const V4* start, B4 lanes, V4* X,
+                                              V4 (*Jinv)[Map::kDim]) {
+  constexpr int D = Map::kDim;
   constexpr double kRunning = 0, kConverged = 1, kFailed = 2;
-  for (int a = 0; a < 3; ++a) X[a] = start[a];
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) Jinv[a][b] = V4{};
+  for (int a = 0; a < D; ++a) X[a] = start[a];
+  for (int a = 0; a < D; ++a)
+    for (int b = 0; b < D; ++b) Jinv[a][b] = V4{};
   V4 state = lanes ? splat4(kRunning) : splat4(kFailed);  // the other lanes do not hold the loop
   const V4 res_tol = 1e-14 * M.size;
   for (int it = 1; it <= elements::kNewtonMaxIter; ++it) {
-    V4 x[3], J[3][3], Jnew[3][3];
+    V4 x[D], J[D][D], Jnew[D][D];
     M.eval(X, x, J);
-    const B4 regular = invert3(J, Jnew);
+    const B4 regular = invertJacobian(J, Jnew);
     const B4 run = state == kRunning;
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) Jinv[a][b] = run ? Jnew[a][b] : Jinv[a][b];
-    const V4 r[3] = {P[0] - x[0], P[1] - x[1], P[2] - x[2]};
-    V4 dxi[3];
-    for (int a = 0; a < 3; ++a) dxi[a] = (Jnew[a][0] * r[0] + Jnew[a][1] * r[1]) + Jnew[a][2] * r[2];
-    const V4 res = maxAbs3(r);
-    const V4 step = maxAbs3(dxi);
+    for (int a = 0; a < D; ++a)
+      for (int b = 0; b < D; ++b) Jinv[a][b] = run ? Jnew[a][b] : Jinv[a][b];
+    V4 r[D], dxi[D];
+    for (int a = 0; a < D; ++a) r[a] = P[a] - x[a];
+    for (int a = 0; a < D; ++a) {
+      dxi[a] = Jnew[a][0] * r[0];
+      for (int b = 1; b < D; ++b) dxi[a] += Jnew[a][b] * r[b];
+    }
+    const V4 res = maxAbs<D>(r);
+    const V4 step = maxAbs<D>(dxi);
     const B4 small_res = res <= res_tol;
     const B4 update = run & ~small_res & regular;
-    for (int a = 0; a < 3; ++a) X[a] = update ? X[a] + dxi[a] : X[a];
-    const V4 sum = abs4(X[0]) + abs4(X[1]) + abs4(X[2]);
+    for (int a = 0; a < D; ++a) X[a] = update ? X[a] + dxi[a] : X[a];
+    V4 sum = abs4(X[0]);
+    for (int a = 1; a < D; ++a) sum += abs4(X[a]);
     const V4 after_step = step < elements::kNewtonTol   ? splat4(kConverged)
                           : it == 1 && step > kFarStep  ? splat4(kFailed)
                           : sum < 1e3                   ? splat4(kRunning)
@@ -354,12 +371,6 @@ inline void fieldCached(const CachedMap4& M, const V4* X, V4* f) {
     for (int j = 0; j < 7; ++j) acc += load4(F + kPack * (j + 1)) * u[j];
     f[c] = acc;
   }
-}
-inline void fieldCached(const CachedMap4& M, const V4* X, int components, V4* f) {
-  if (components == 4)
-    fieldCached<4>(M, X, f);
-  else
-    fieldCached<3>(M, X, f);
 }
 
 /**
@@ -411,41 +422,6 @@ inline B4 invert2(const V4 (*J)[2], V4 (*Jinv)[2]) {
   return det * det > 1e-28 * n0 * n1;
 }
 
-/// newtonCached for 2D cells: the same stopping rules, lane by lane, in r and s.
-[[gnu::always_inline]] inline B4 newtonCached(const CachedMap2& M, const V4* P, const V4* start, B4 lanes, V4* X,
-                                              V4 (*Jinv)[2]) {
-  constexpr double kRunning = 0, kConverged = 1, kFailed = 2;
-  for (int a = 0; a < 2; ++a) X[a] = start[a];
-  for (int a = 0; a < 2; ++a)
-    for (int b = 0; b < 2; ++b) Jinv[a][b] = V4{};
-  V4 state = lanes ? splat4(kRunning) : splat4(kFailed);
-  const V4 res_tol = 1e-14 * M.size;
-  for (int it = 1; it <= elements::kNewtonMaxIter; ++it) {
-    V4 x[2], J[2][2], Jnew[2][2];
-    M.eval(X, x, J);
-    const B4 regular = invert2(J, Jnew);
-    const B4 run = state == kRunning;
-    for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b) Jinv[a][b] = run ? Jnew[a][b] : Jinv[a][b];
-    const V4 r[2] = {P[0] - x[0], P[1] - x[1]};
-    V4 dxi[2];
-    for (int a = 0; a < 2; ++a) dxi[a] = Jnew[a][0] * r[0] + Jnew[a][1] * r[1];
-    const V4 res = max4(abs4(r[0]), abs4(r[1]));
-    const V4 step = max4(abs4(dxi[0]), abs4(dxi[1]));
-    const B4 small_res = res <= res_tol;
-    const B4 update = run & ~small_res & regular;
-    for (int a = 0; a < 2; ++a) X[a] = update ? X[a] + dxi[a] : X[a];
-    const V4 sum = abs4(X[0]) + abs4(X[1]);
-    const V4 after_step = step < elements::kNewtonTol   ? splat4(kConverged)
-                          : it == 1 && step > kFarStep  ? splat4(kFailed)
-                          : sum < 1e3                   ? splat4(kRunning)
-                                                        : splat4(kFailed);
-    const V4 next = small_res ? splat4(kConverged) : regular ? after_step : splat4(kFailed);
-    state = run ? next : state;
-    if (!any4(state == kRunning)) break;
-  }
-  return state == kConverged;
-}
 
 inline B4 insideCached(const CachedMap2& M, const V4* X, V4* violation) {
   *violation = M.violation(X);
@@ -462,7 +438,9 @@ inline void fieldCached(const CachedMap2& M, const V4* X, V4* f) {
     f[c] = (load4(F) + load4(F + kPack) * r) + (load4(F + 2 * kPack) * s + load4(F + 4 * kPack) * rs);
   }
 }
-inline void fieldCached(const CachedMap2& M, const V4* X, int components, V4* f) {
+/// fieldCached for 3 (velocity) or 4 (and density) components.
+template <class Map>
+inline void fieldCached(const Map& M, const V4* X, int components, V4* f) {
   if (components == 4)
     fieldCached<4>(M, X, f);
   else
