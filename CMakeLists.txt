@@ -56,6 +56,7 @@ add_subdirectory(io)
 if(ICETRAJ_ENABLE_FLOWGEN)
   add_subdirectory(flowgen)
 endif()
+add_subdirectory(api)  # the C API (icetraj.h) and, with gfortran, its Fortran module
 add_subdirectory(tools)
 if(ICETRAJ_ENABLE_FUZZERS)
   add_subdirectory(tests/fuzz)  # libFuzzer targets (clang; cmake/sanitizers.cmake)
