@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "io/case/detail/case_overrides.hpp"
 #include "io/case/detail/numeric_keys.hpp"
 #include "io/case/detail/shapes.hpp"
 #include "kernel/error.hpp"
@@ -103,7 +104,14 @@ struct Ctx {
   UnitSystem units = UnitSystem::SI;
   Model model = Model::Dof3;
   std::vector<FileRef> files;
+  std::vector<detail::OverrideSite> overrides;  // what each CaseOverride set
 };
+
+/// Where the value at `path` came from: the override that set it, or the file and line.
+SourceLoc sourceOf(const Ctx& ctx, std::string_view path, int line) {
+  if (const detail::OverrideSite* o = detail::overrideAt(ctx.overrides, path)) return SourceLoc{o->label, 0, 0};
+  return SourceLoc{ctx.file, line, 0};
+}
 
 [[noreturn]] void fail(const Ctx& ctx, std::string_view path, int line, const std::string& what) {
   std::string msg;
@@ -113,7 +121,7 @@ struct Ctx {
   }
   msg += what;
   msg += " (";
-  msg += SourceLoc{ctx.file, line, 0}.str();
+  msg += sourceOf(ctx, path, line).str();
   msg += ")";
   throw InputError(msg);
 }
@@ -841,7 +849,7 @@ void parseTargets(const Ctx& ctx, const Val& v, Case& c) {
     const MapView m(ctx, tv);
     m.allowOnly({"name", "circle", "rectangle", "polygon"});
     TargetSpec t;
-    t.loc = SourceLoc{ctx.file, tv.line, 0};
+    t.loc = sourceOf(ctx, tv.path, tv.line);
     if (const Val* p = m.find("name")) {
       t.name = readString(ctx, *p, "a target name");
       if (t.name.find_first_of(",\"\n\r") != std::string::npos)
@@ -1085,7 +1093,7 @@ void parseVary(const Ctx& ctx, const Val& v, const Case& c, MonteCarloSpec& mc) 
         fail(ctx, dv.path, dv.key_line,
              "varies the same value as \"" + mc.vary[i].key + "\" (line " + std::to_string(mc.vary[i].loc.line) + ")");
     seen.push_back(target);
-    mc.vary.push_back(VarySpec{key, readDistribution(ctx, dv, def), SourceLoc{ctx.file, dv.key_line, 0}});
+    mc.vary.push_back(VarySpec{key, readDistribution(ctx, dv, def), sourceOf(ctx, dv.path, dv.key_line)});
   }
 }
 
@@ -1158,13 +1166,15 @@ void parseOutput(const Ctx& ctx, const Val& v, Case& c) {
   if (const Val* p = m.find("plots")) o.plots = readBool(ctx, *p);
 }
 
+}  // namespace
+
 /// The line (1-based) of the --- marker that starts a second non-empty YAML document in text, or
 /// 0. A marker (---, or ... ending a document) is one at the start of a line followed by a blank
 /// or the line's end: YAML forbids either there inside a scalar. The first document may begin
 /// with a marker (after %directives); a later document (after ---, or content after a ...) is
 /// empty when it holds only blank lines, comments and ~; content after a ... is reported at its
 /// own line.
-int secondDocumentLine(const std::string& text) {
+int detail::secondDocumentLine(const std::string& text) {
   auto marker = [](std::string_view l, std::string_view m) {
     return l.substr(0, 3) == m && (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
   };
@@ -1202,13 +1212,15 @@ int secondDocumentLine(const std::string& text) {
   return 0;
 }
 
+namespace {
+
 /// The YAML document of a case file's text: one document, a mapping at the top.
 YAML::Node loadYaml(const Ctx& ctx, const std::string& text) {
   // One case per file: a second document (after a --- line) would be dropped unseen by Load,
   // which reads the first (two cases pasted into one file, a stray --- inside one). Found by
   // scanning the lines, not with YAML::LoadAll, which loops forever on some malformed files
   // (yaml-cpp 0.7; found by fuzz_case).
-  if (const int second = secondDocumentLine(text); second > 0)
+  if (const int second = detail::secondDocumentLine(text); second > 0)
     fail(ctx, "", second, "a second YAML document begins here: a case file holds one case; remove the --- line or split the file");
   YAML::Node root;
   try {
@@ -1270,20 +1282,30 @@ void checkNamedFiles(const Ctx& ctx) {
   }
 }
 
-Case parseImpl(const std::string& text, const std::string& filename, bool check_files) {
+/// Where a case's text comes from: its name in messages, the folder its relative paths start from,
+/// whether the files it names must exist, and the keys set from outside it.
+struct Source {
+  const std::string& name;
+  std::filesystem::path dir;
+  bool check_files;
+  const std::vector<CaseOverride>& overrides;
+};
+
+Case parseImpl(const std::string& text, const Source& src) {
   Ctx ctx;
-  ctx.file = filename;
-  ctx.dir = std::filesystem::path(filename).parent_path();
-  const YAML::Node root = loadYaml(ctx, text);
+  ctx.file = src.name;
+  ctx.dir = src.dir;
+  YAML::Node root = loadYaml(ctx, text);
+  ctx.overrides = detail::applyOverrides(root, src.overrides, src.name);
   const int top_line = lineOf(root, 1);
   const MapView top(ctx, Val{root, "", top_line, top_line});
   top.allowOnly({"schema", "name", "units", "model", "atmosphere", "flowfield", "gravity", "fragment", "aero",
                  "release", "integration", "stop", "targets", "monte_carlo", "output"});
   Case c;
-  c.loc = SourceLoc{filename, 0, 0};
+  c.loc = SourceLoc{src.name, 0, 0};
   parseHeader(ctx, top, c);
   parseSections(ctx, top, c);
-  if (check_files) checkNamedFiles(ctx);
+  if (src.check_files) checkNamedFiles(ctx);
   return c;
 }
 
@@ -1296,6 +1318,11 @@ std::string_view toString(TargetShape s) { return nameOf(kTargetShapes, s); }
 std::string_view toString(DistKind k) { return nameOf(kDistributions, k); }
 
 Case loadCase(const std::string& path) {
+  static const std::vector<CaseOverride> kNone;
+  return loadCase(path, kNone);
+}
+
+Case loadCase(const std::string& path, const std::vector<CaseOverride>& overrides) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError("\"" + path + "\" is a folder, not a case file");
   std::ifstream in(path, std::ios::binary);
@@ -1303,11 +1330,17 @@ Case loadCase(const std::string& path) {
   std::ostringstream ss;
   ss << in.rdbuf();
   if (in.bad()) throw InputError("cannot read case file \"" + path + "\"");
-  return parseImpl(ss.str(), path, true);
+  return parseImpl(ss.str(), Source{path, std::filesystem::path(path).parent_path(), true, overrides});
 }
 
 Case parseCase(const std::string& yaml_text, const std::string& filename) {
-  return parseImpl(yaml_text, filename, false);
+  static const std::vector<CaseOverride> kNone;
+  return parseImpl(yaml_text, Source{filename, std::filesystem::path(filename).parent_path(), false, kNone});
+}
+
+Case parseCaseText(const std::string& yaml, const std::string& name, const std::string& base_dir,
+                   const std::vector<CaseOverride>& overrides) {
+  return parseImpl(yaml, Source{name, base_dir, true, overrides});
 }
 
 }  // namespace icetraj::io

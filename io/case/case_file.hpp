@@ -28,14 +28,42 @@
 //   quaternion components cannot be varied (vary release.euler[i]).
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "io/case/case.hpp"
 #include "io/case/units.hpp"
 
 namespace icetraj::io {
 
+/// One case-file key set from outside the file: its key path and its value as YAML text with its
+/// unit, as a case file writes it ("fragment.thickness", "0.3 in"; "release.position",
+/// "[-0.3 ft, 0.4 ft, 0]"; "monte_carlo.samples", "5000"). A bare number takes the unit system's
+/// unit, as in the file. Paths may index lists ("release.position[1]", "targets[0].name") and may
+/// name keys the file leaves out (the sections they need are added).
+struct CaseOverride {
+  std::string key;
+  std::string value;
+};
+
 /// Reads, parses and checks a case file. Also checks that the files it names exist.
 Case loadCase(const std::string& path);
+
+/**
+ * loadCase with the overrides set into the file's YAML, in order (a later one wins), before any
+ * check: an override gets the file's own checks and messages, located at the override instead of a
+ * line ("fragment.thickness: must be > 0, got \"-1 in\" (override fragment.thickness = \"-1 in\"
+ * on cases/x.yaml)"). A malformed key path, value YAML that does not parse, or a path through a
+ * value that is not a mapping (or past a list's end) is an InputError naming the override too.
+ */
+Case loadCase(const std::string& path, const std::vector<CaseOverride>& overrides);
+
+/**
+ * A case from YAML text, checked as loadCase checks a file (the files it names must exist), with
+ * overrides as above. `name` is what messages call the text ("<name>:<line>"); relative paths
+ * (flowfield.file, aero.table, ...) start from `base_dir` ("" : the working folder).
+ */
+Case parseCaseText(const std::string& yaml, const std::string& name, const std::string& base_dir,
+                   const std::vector<CaseOverride>& overrides = {});
 
 /**
  * Parses and checks case-file text. `filename` is used in messages and as the base of relative
