@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <vector>
 
 #include "kernel/detail/rhs.hpp"
 #include "kernel/error.hpp"
@@ -775,6 +777,75 @@ Integrator::~Integrator() = default;
 void Integrator::step(ParticleBatch& batch) const {
   if (batch.model() != cfg_.model) throw Error("Integrator::step: batch model differs from the integrator's");
   impl_->step(impl_->C, batch);
+}
+
+namespace {
+/// The active lanes of b against a time limit (advance): whether any and whether all are due,
+/// and the latest time among them. One branch-free pass (a host may advance 4096 lanes by a
+/// step of dt per call, and the scan must cost little beside the step).
+struct DueScan {
+  bool any = false, all = true;
+  double latest = -std::numeric_limits<double>::infinity();
+};
+DueScan scanDue(std::size_t n, const Status* status, const double* t, double h, double limit) {
+  int any = 0, all = 1;
+  double latest = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    const int active = status[i] == Status::Active;
+    const int due = t[i] + h <= limit;
+    any |= active & due;
+    all &= (active ^ 1) | due;
+    latest = active && t[i] > latest ? t[i] : latest;
+  }
+  return {any != 0, all != 0, latest};
+}
+}  // namespace
+
+std::int64_t Integrator::advance(ParticleBatch& b, double t_end) const {
+  if (b.model() != cfg_.model) throw Error("Integrator::advance: batch model differs from the integrator's");
+  if (std::isnan(t_end)) throw InputError("t_end is NaN");
+  const double h = cfg_.dt, limit = t_end + 1e-6 * h;
+  std::int64_t steps = 0;
+  std::vector<std::uint32_t> waiting;  // (only when lanes of different times are not all due)
+  for (;;) {
+    const DueScan due = scanDue(b.n_, b.status_.data(), b.t_.data(), h, limit);
+    if (!due.any) return steps;
+    if (due.all) {
+      // Every active lane steps until the latest of them is no longer due; each adds h to its
+      // time as `latest` does here, bit for bit. (A lane that ends leaves `latest` an upper bound.)
+      double latest = due.latest;
+      while (latest + h <= limit && b.activeCount() > 0) {
+        step(b);
+        latest += h;
+        ++steps;
+      }
+      continue;  // lanes behind the latest may still be due
+    }
+    // Some active lanes are ahead: they wait one step as if inactive (status Timeout meanwhile;
+    // step() leaves an inactive lane's state, time and cell as they are, bit for bit). Their last
+    // switch moves with the batch's step count, so that the chatter window (kChatterSteps)
+    // counts their own steps.
+    waiting.clear();
+    for (std::size_t i = 0; i < b.n_; ++i)
+      if (b.status_[i] == Status::Active && !(b.t_[i] + h <= limit)) {
+        waiting.push_back(std::uint32_t(i));
+        b.status_[i] = Status::Timeout;
+      }
+    auto resume = [&] {
+      for (const std::uint32_t i : waiting) {
+        b.status_[i] = Status::Active;
+        b.last_switch_[i] += 1.0;
+      }
+    };
+    try {
+      step(b);
+    } catch (...) {
+      resume();
+      throw;
+    }
+    ++steps;
+    resume();
+  }
 }
 
 Vec3 Integrator::airVelocity(const Vec3& p) const {

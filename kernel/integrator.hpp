@@ -84,6 +84,18 @@ class Integrator {
     return run(batch, [](ParticleBatch&) {});
   }
 
+  /**
+   * Steps the active lanes, each by whole steps of dt, while its own time t stays within t_end:
+   * a lane is due while t + dt <= t_end + 1e-6 dt (the slack absorbs the round-off that adding dt
+   * step by step leaves in t, so that a t_end a whole number of steps ahead gives that many steps).
+   * Lanes of one time step together; a lane behind the others steps alone (the others wait) until
+   * it is no longer due. What a lane goes through depends on its own state and time only, so
+   * calls to t_1 < t_2 < ... < T give every lane the steps, bits and events of one call to T (as a
+   * host solver that advances the fragments once per time step of its own needs). Returns the
+   * steps taken (batch steps, not lane steps).
+   */
+  std::int64_t advance(ParticleBatch& batch, double t_end) const;
+
   /// Angle of attack, coefficients and relative speed of lane i in its current state.
   LaneDiagnostics diagnose(const ParticleBatch& batch, std::size_t i) const;
   /// The same for a given state (e.g. an event state).
