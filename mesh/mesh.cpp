@@ -5,7 +5,10 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
+#include <string>
 
+#include "kernel/error.hpp"
 #include "kernel/vec3.hpp"
 #include "mesh/elements.hpp"
 
@@ -137,13 +140,57 @@ int UnstructuredMesh::findBoundary(const std::string& name) const {
   return -1;
 }
 
+namespace {
+/// "<what>: <count> values for <nodes> nodes (expected <want>)" unless count == want.
+void checkNodeArray(const char* what, std::size_t count, std::size_t per_node, std::size_t nodes) {
+  if (count != per_node * nodes)
+    throw InputError(std::string(what) + ": " + std::to_string(count) + " values for " + std::to_string(nodes) +
+                     " nodes (expected " + std::to_string(per_node * nodes) + ")");
+}
+/// "<what>[i] = <v> (node n): <why>" for the first value v at index i that is not ok(v).
+template <class Ok>
+void checkNodeValues(const char* what, const double* v, std::size_t count, std::size_t per_node, Ok&& ok,
+                     const char* why) {
+  for (std::size_t i = 0; i < count; ++i)
+    if (!ok(v[i])) {
+      std::ostringstream os;
+      os << what << "[" << i << "] = " << v[i] << " (node " << i / per_node << "): " << why;
+      throw InputError(os.str());
+    }
+}
+}  // namespace
+
+void UnstructuredMesh::setNodeVelocity(const double* uvw, std::size_t count) {
+  const std::size_t nn = x_.size();
+  checkNodeArray("u", count, 3, nn);
+  checkNodeValues("u", uvw, count, 3, [](double v) { return std::isfinite(v); }, "not finite");
+  for (std::size_t n = 0; n < nn; ++n) {
+    const std::size_t k = std::size_t(meshNode(std::int64_t(n)));
+    u_[k] = uvw[3 * n], v_[k] = uvw[3 * n + 1], w_[k] = uvw[3 * n + 2];
+    double* r = &rec_[kRecord * k];
+    r[3] = u_[k], r[4] = v_[k], r[5] = w_[k];
+  }
+}
+
+void UnstructuredMesh::setNodeDensity(const double* rho, std::size_t count) {
+  const std::size_t nn = x_.size();
+  checkNodeArray("rho", count, 1, nn);
+  checkNodeValues("rho", rho, count, 1, [](double v) { return v > 0 && std::isfinite(v); }, "must be > 0 and finite");
+  rho_.resize(nn);
+  for (std::size_t n = 0; n < nn; ++n) {
+    const std::size_t k = std::size_t(meshNode(std::int64_t(n)));
+    rho_[k] = rho[n];
+    rec_[kRecord * k + 6] = rho[n];
+  }
+}
+
 std::size_t UnstructuredMesh::memoryBytes() const {
   std::size_t b = 0;
   for (const auto* v : {&x_, &y_, &z_, &u_, &v_, &w_, &rho_}) b += v->capacity() * sizeof(double);
   b += rec_.capacity() * sizeof(double) + slots_.capacity() * sizeof(std::int32_t);
   b += type_.capacity() * sizeof(CellType);
   b += (offset_.capacity() + conn_.capacity() + nbr_.capacity()) * sizeof(std::int32_t);
-  b += file_cell_id_.capacity() * sizeof(std::int64_t);
+  b += file_cell_id_.capacity() * sizeof(std::int64_t) + node_of_file_.capacity() * sizeof(std::int32_t);
   b += boundary_wall_.capacity() + boundary_faces_.capacity() * sizeof(std::int64_t);
   return b;
 }

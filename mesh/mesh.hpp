@@ -98,6 +98,9 @@ struct MeshOptions {
   /// against a freestream it knows (io's makeFlow does, with flowfield.freestream), so that one
   /// node is not warned about twice.
   bool warn_fast_nodes = true;
+  /// false: `walls` names every wall, and an empty list none (no default rule): for a host that
+  /// says which of its boundaries are walls.
+  bool default_walls = true;
   /// Which of a file's fields to take when a name is both node and cell data (flowfield.data).
   /// Auto and Point: the node data; Cell: the cell data, averaged to the nodes. Auto takes a
   /// field that is only cell data; Point refuses it, and Cell a field that is only node data
@@ -140,6 +143,17 @@ class UnstructuredMesh {
   const double* rho() const { return rho_.empty() ? nullptr : rho_.data(); }  // kg/m^3
   Vec3 node(std::int32_t n) const { return {x_[n], y_[n], z_[n]}; }
   Vec3 nodeVelocity(std::int32_t n) const { return {u_[n], v_[n], w_[n]}; }
+  /// The mesh node of the RawMesh's node n (MeshOptions::reorder renumbers the nodes).
+  std::int32_t meshNode(std::int64_t n) const { return node_of_file_.empty() ? std::int32_t(n) : node_of_file_[n]; }
+
+  // ---- a new solution on the same mesh --------------------------------------------------------
+  /// Replaces every node velocity: uvw holds u, v, w (m/s, airplane axes) per node, interleaved,
+  /// in the RawMesh's node order (3 nodeCount() values). The geometry, the cells and the node
+  /// records' coordinates stay as they are. InputError naming the index of a non-finite value or
+  /// the wrong length (nothing is changed then).
+  void setNodeVelocity(const double* uvw, std::size_t count);
+  /// Replaces (or adds) the node density: rho (kg/m^3, > 0) per node in the RawMesh's order.
+  void setNodeDensity(const double* rho, std::size_t count);
 
   // ---- cells ------------------------------------------------------------------------------
   CellType cellType(std::int32_t c) const { return type_[c]; }
@@ -200,6 +214,7 @@ class UnstructuredMesh {
   std::vector<CellType> type_;
   std::vector<std::int32_t> offset_{0}, conn_;
   std::vector<std::int64_t> file_cell_id_;
+  std::vector<std::int32_t> node_of_file_;  // RawMesh node -> mesh node (empty: the same)
   std::vector<std::int32_t, CacheLineAllocator<std::int32_t>> nbr_;  // kFaceSlots per cell
   std::vector<std::string> boundary_names_;
   std::vector<std::uint8_t> boundary_wall_;

@@ -518,6 +518,7 @@ void MeshBuild::reorderForLocality() {
 // ---- the copies for point location ---------------------------------------------------------------
 
 void MeshBuild::makeLocationCopies() {
+  m.node_of_file_ = node_new;  // (a new solution in the file's node order: setNodeVelocity)
   constexpr int kRec = UnstructuredMesh::kRecord;
   m.rec_.assign(kRec * m.x_.size(), 0.0);
   for (std::size_t n = 0; n < m.x_.size(); ++n) {

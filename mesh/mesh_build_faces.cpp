@@ -252,7 +252,7 @@ void MeshBuild::writeHullNeighbours(const std::vector<std::int32_t>& hull_tag) {
 // MeshOptions::walls by name, or by the default rule its comment gives.
 void MeshBuild::markWalls() {
   m.boundary_wall_.assign(std::size_t(m.boundaryCount()), 0);
-  if (!opt.walls.empty()) {
+  if (!opt.walls.empty() || !opt.default_walls) {
     for (const std::string& w : opt.walls) {
       const int b = m.findBoundary(w);
       if (b < 0) fail("walls: no boundary named \"" + w + "\" (boundaries: " + joinNames(m.boundary_names_) + ")");

@@ -36,8 +36,10 @@ double outsideDistance(const UnstructuredMesh& m, std::int32_t c, int f, const V
 
 using kernel::FlowQuery;
 
-MeshFlowField::MeshFlowField(UnstructuredMesh mesh, const MeshFlowOptions& options)
-    : mesh_(std::make_shared<const UnstructuredMesh>(std::move(mesh))), opt_(options) {
+MeshFlowField::MeshFlowField(UnstructuredMesh mesh, const MeshFlowOptions& options) : opt_(options) {
+  auto own = std::make_shared<UnstructuredMesh>(std::move(mesh));
+  own_mesh_ = own.get();
+  mesh_ = std::move(own);
   init();
 }
 
@@ -51,6 +53,24 @@ MeshFlowField::~MeshFlowField() = default;
 
 void MeshFlowField::init() {
   locator_ = std::make_unique<CellLocator>(*mesh_, opt_.locator);
+  setFreestreamDensity();
+}
+
+void MeshFlowField::setNodeVelocity(const double* uvw, std::size_t count) {
+  if (!own_mesh_) throw Error("MeshFlowField::setNodeVelocity: the field shares its mesh");
+  own_mesh_->setNodeVelocity(uvw, count);
+  // A new id: FlowField's assignment gives one (lane caches keyed by the old one are not read).
+  kernel::FlowField::operator=(*this);
+}
+
+void MeshFlowField::setNodeDensity(const double* rho, std::size_t count) {
+  if (!own_mesh_) throw Error("MeshFlowField::setNodeDensity: the field shares its mesh");
+  own_mesh_->setNodeDensity(rho, count);
+  setFreestreamDensity();
+  kernel::FlowField::operator=(*this);
+}
+
+void MeshFlowField::setFreestreamDensity() {
   free_rho_ = opt_.freestream_density;
   if (mesh_->hasDensity() && !(free_rho_ > 0)) {
     // Mean over the nodes of the non-wall hull faces (the far field, where freestream applies).
@@ -458,7 +478,9 @@ void MeshFlowField::store(const FlowQuery& q, std::size_t i, const Location& L, 
     for (int a = 0; a < 3; ++a) q.xi[a][i] = L.status == LocateStatus::Inside ? L.xi[a] : std::nan("");
 }
 
-void MeshFlowField::sampleScattered(const FlowQuery& q) const {
+void MeshFlowField::sampleScattered(const FlowQuery& q) const { sampleScattered(q, nullptr); }
+
+void MeshFlowField::sampleScattered(const FlowQuery& q, std::uint8_t* inside) const {
   const UnstructuredMesh& m = *mesh_;
   const Vec3 lo = m.lower(), hi = m.upper();
   const std::vector<std::size_t> order = detail::localityOrder(q.n, q.x, q.y, q.z, lo.data(), hi.data(), m.dimension());
@@ -485,8 +507,13 @@ void MeshFlowField::sampleScattered(const FlowQuery& q) const {
     s.x = x, s.y = y, s.z = z, s.active = act;
     s.u = u, s.v = v, s.w = w, s.rho = rho_out ? rho : nullptr;
     s.cell = cell, s.flag = flag;
+    Location loc[kChunk];
     try {
-      sample(s);
+      // sample(s) with no hints, as its own steps: findBatch (each lane's answer the one it gets
+      // alone) and store, keeping where each point was found
+      locator_->findBatch(s.n, x, y, z, act, cell, nullptr, loc);
+      for (std::size_t j = 0; j < s.n; ++j)
+        if (act[j]) store(s, j, loc[j], false);
     } catch (...) {
 #pragma omp critical(icetraj_sample_scattered)
       if (!error) error = std::current_exception();
@@ -499,6 +526,7 @@ void MeshFlowField::sampleScattered(const FlowQuery& q) const {
       if (rho_out) q.rho[i] = rho[j];
       if (q.flag) q.flag[i] = flag[j];
       if (q.cell) q.cell[i] = cell[j];
+      if (inside) inside[i] = loc[j].status == LocateStatus::Inside;
     }
   }
   if (error) std::rethrow_exception(error);

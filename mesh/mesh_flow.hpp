@@ -66,6 +66,10 @@ class MeshFlowField final : public kernel::FlowField {
    * (NaN: outside). For a 2D mesh z is read but ignored, as by sample().
    */
   void sampleScattered(const kernel::FlowQuery& q) const;
+  /// sampleScattered() that also says, for each active lane, whether a cell holds the point
+  /// (inside[i] = 1; 0 outside, or where the inverse map failed): with OutsidePolicy::Freestream
+  /// the flag says kFlowOk either way.
+  void sampleScattered(const kernel::FlowQuery& q, std::uint8_t* inside) const;
   /// The velocity sample() would give at p (flag and cell out when given).
   Vec3 velocityAt(const Vec3& p, std::int32_t hint = -1, std::uint8_t* flag = nullptr,
                   std::int32_t* cell = nullptr) const;
@@ -85,6 +89,18 @@ class MeshFlowField final : public kernel::FlowField {
   /// outside of (or, inside a cell, within 1e-6 parametric of).
   HullFace hullFaceAt(const Vec3& p, std::int32_t hint = -1) const;
 
+  /**
+   * A new solution on the same mesh, as a host solver gives at each of its time levels:
+   * UnstructuredMesh::setNodeVelocity (u, v, w per node in the RawMesh's order, m/s) or
+   * setNodeDensity (which also renews freestreamDensity() when the options leave it to the mesh).
+   * The mesh and the locator are kept. The field takes a new id(), so that no batch's lane cache
+   * filled before (it holds its cells' velocity) is read again. Only for a field that owns its
+   * mesh (made from an UnstructuredMesh, not a shared one: Error otherwise). Not thread-safe: no
+   * sample() may run meanwhile.
+   */
+  void setNodeVelocity(const double* uvw, std::size_t count);
+  void setNodeDensity(const double* rho, std::size_t count);
+
   const UnstructuredMesh& mesh() const { return *mesh_; }
   const CellLocator& locator() const { return *locator_; }
   const MeshFlowOptions& options() const { return opt_; }
@@ -92,6 +108,11 @@ class MeshFlowField final : public kernel::FlowField {
 
  private:
   void init();
+  // The freestream density of a mesh with density: the options', or the mean over the nodes of
+  // the non-wall hull faces (free_rho_).
+  void setFreestreamDensity();
+  // The mesh this field made and may change (setNodeVelocity); null when it shares one.
+  UnstructuredMesh* own_mesh_ = nullptr;
   // sample() with q.cache: lanes still in their cached cell are settled from the cache, four at a
   // time; the others are located as without it, and their new cell cached.
   void sampleCached(const kernel::FlowQuery& q) const;
