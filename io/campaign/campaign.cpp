@@ -155,7 +155,10 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
     replayTrajectories(run);
     runMainPass(run);
     settleResult(run);
-    if (run.folder) writeOutputs(run);
+    if (run.folder)
+      writeOutputs(run);
+    else if (run.root && opt.summary_in_memory)
+      summarizeInMemory(run);
   } catch (const WriteError& e) {
     // The checkpoint and the rows before it stay valid: the run can go on once there is room.
     throw WriteError(std::string(e.what()) + "; once there is room, --resume completes the campaign from the rows " +

@@ -13,6 +13,7 @@
 
 #include "io/case/case.hpp"
 #include "io/results/results.hpp"
+#include "io/results/tally.hpp"
 #include "io/campaign/sampling.hpp"
 #include "kernel/batch.hpp"
 #include "kernel/flowfield.hpp"
@@ -28,6 +29,9 @@ struct CampaignOptions {
   bool quiet = false;                   // no progress on stderr
   std::size_t batch_size = 512;         // lanes per thread
   bool write_outputs = true;            // false: results in memory only (tests, benchmarks)
+  /// With write_outputs false: CampaignResult::summary_json and footprint as the outputs would
+  /// hold them (an embedding host's results; the wall-impact tally locates each impact again).
+  bool summary_in_memory = false;
   bool plots = true;                    // run icetraj-plot when output.plots is true
   /// Complete the campaign that output.dir holds (checkpoint.json and samples.csv): the kept
   /// rows stay, the rest is computed, and every output equals an uninterrupted run's. Refused
@@ -61,6 +65,10 @@ struct CampaignResult {
   bool stopped_early = false;            // monte_carlo.stop_when was met before the last sample
   double stop_ci_halfwidth = 0;          // stop_when: the target's 95% half-width at the end
   std::int64_t chunk = 0;                // samples per samples.csv chunk (and per stop check)
+  /// Rank 0, with outputs written or CampaignOptions::summary_in_memory: summary.json's text and
+  /// footprint.csv's histogram (none without a stop plane).
+  std::string summary_json;
+  std::optional<Footprint> footprint;
 };
 
 /// Everything built once per case (flowfield, tables, integrator), shared by all threads.

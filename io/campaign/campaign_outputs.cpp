@@ -51,17 +51,34 @@ ImpactTally tallySurfaceImpacts(const Case& c, const mesh::WalledFlowField& flow
   return t;
 }
 
-/// The wall impacts of the flowfield's walls, if it has any: per face into impacts.vtu (a mesh),
-/// per boundary name for summary.json.
-std::optional<ImpactTally> writeImpacts(const CampaignRun& run, const fs::path& dir) {
-  if (const auto* mesh_flow = dynamic_cast<const mesh::MeshFlowField*>(&run.setup.flow())) {
-    ImpactTally impacts = tallyImpacts(*mesh_flow, run.res.samples);
-    writeImpactsVtu((dir / "impacts.vtu").string(), *mesh_flow, impacts);
-    return impacts;
-  }
+/// The wall impacts per boundary name (a mesh's wall boundaries, or stop.impact_surfaces), if the
+/// flowfield has walls.
+std::optional<ImpactTally> impactTally(const CampaignRun& run) {
+  if (const auto* mesh_flow = dynamic_cast<const mesh::MeshFlowField*>(&run.setup.flow()))
+    return tallyImpacts(*mesh_flow, run.res.samples);
   if (const auto* walled = dynamic_cast<const mesh::WalledFlowField*>(&run.setup.flow()))
     return tallySurfaceImpacts(run.c, *walled, run.res.samples);  // stop.impact_surfaces
   return std::nullopt;
+}
+
+/// The tallies of the campaign's rows, and summary.json's text and the footprint into run.res.
+CampaignTally summarize(CampaignRun& run, const std::optional<ImpactTally>& impacts) {
+  CampaignResult& res = run.res;
+  const auto rows = static_cast<std::int64_t>(res.samples.size());
+  CampaignTally tally(run.c.targets, emptyFootprint(run));
+  for (const auto& r : res.samples) tally.add(r);
+  RunInfo info;
+  info.seed = run.plan.seed;
+  info.wall_time_s = res.wall_time_s;
+  info.threads = res.threads;
+  info.processes = res.processes;
+  info.samples_computed = rows - std::min(run.kept, rows);
+  info.stopped_early = res.stopped_early;
+  info.checked_every = run.plan.chunk;
+  info.impacts = impacts ? &*impacts : nullptr;
+  res.summary_json = summaryJson(run.c, caseToJson(run.c), tally, info);
+  res.footprint = tally.footprint();
+  return tally;
 }
 
 void runPlots(const CampaignRun& run) {
@@ -85,23 +102,17 @@ void writeOutputs(CampaignRun& run) {
   const auto rows = static_cast<std::int64_t>(res.samples.size());
   const fs::path dir = run.folder->dir();
   run.folder->closeSamples();
-  CampaignTally tally(run.c.targets, emptyFootprint(run));
-  for (const auto& r : res.samples) tally.add(r);
+  const std::optional<ImpactTally> impacts = impactTally(run);
+  const CampaignTally tally = summarize(run, impacts);
   if (tally.footprint()) writeFootprintCsv(dir / "footprint.csv", *tally.footprint());
-  const std::optional<ImpactTally> impacts = writeImpacts(run, dir);
+  if (const auto* mesh_flow = dynamic_cast<const mesh::MeshFlowField*>(&run.setup.flow()))
+    writeImpactsVtu((dir / "impacts.vtu").string(), *mesh_flow, *impacts);
   writeTrajectories(dir, res.trajectories, run.c.model);
-  RunInfo info;
-  info.seed = run.plan.seed;
-  info.wall_time_s = res.wall_time_s;
-  info.threads = res.threads;
-  info.processes = res.processes;
-  info.samples_computed = rows - std::min(run.kept, rows);
-  info.stopped_early = res.stopped_early;
-  info.checked_every = run.plan.chunk;
-  info.impacts = impacts ? &*impacts : nullptr;
-  writeSummaryJson(dir / "summary.json", run.c, caseToJson(run.c), tally, info);
+  writeFileAtomic(dir / "summary.json", res.summary_json);
   run.folder->finish(rows, res.stopped_early);
   if (run.c.output.plots && run.opt.plots) runPlots(run);
 }
+
+void summarizeInMemory(CampaignRun& run) { summarize(run, impactTally(run)); }
 
 }  // namespace icetraj::io::detail

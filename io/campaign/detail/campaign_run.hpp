@@ -61,4 +61,8 @@ void runMainPass(CampaignRun& run);
 /// complete, and the plots.
 void writeOutputs(CampaignRun& run);
 
+/// Rank 0, writing nothing: summary.json's text and the footprint into run.res
+/// (CampaignOptions::summary_in_memory).
+void summarizeInMemory(CampaignRun& run);
+
 }  // namespace icetraj::io::detail
