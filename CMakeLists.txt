@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.21)
 project(icetraj VERSION 0.2.0 LANGUAGES CXX)
+include(api/languages.cmake)  # C, and Fortran when found: the C API's module, examples and tests (issue 17)
 
 option(ICETRAJ_ENABLE_TESTS "Build GoogleTest suites" ON)
 option(ICETRAJ_ENABLE_BENCHMARKS "Build Google Benchmark binaries" ON)

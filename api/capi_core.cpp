@@ -1,6 +1,4 @@
 // The C API's version, errors and threads (icetraj.h).
-#include <omp.h>
-
 #include <string>
 #include <string_view>
 
@@ -11,8 +9,13 @@ namespace {
 thread_local std::string t_last_error;
 }  // namespace
 
-icetraj_status fail(icetraj_status status, std::string message) {
-  t_last_error = std::move(message);
+icetraj_status fail(const char* call, icetraj_status status, const std::string& message) {
+  // (fail() itself must not throw: an allocation that fails leaves the call's name alone)
+  try {
+    t_last_error = std::string_view(message).starts_with(call) ? message : std::string(call) + ": " + message;
+  } catch (...) {
+    t_last_error.clear();
+  }
   return status;
 }
 
@@ -33,11 +36,7 @@ const char* icetraj_version(void) { return ICETRAJ_VERSION; }
 const char* icetraj_last_error(void) { return icetraj::capi::lastError(); }
 
 icetraj_status icetraj_set_threads(int threads) {
-  return icetraj::capi::guarded([&] {
-    if (threads < 0)
-      throw icetraj::InputError("icetraj_set_threads: threads must be >= 0 (0: all cores), got " + std::to_string(threads));
-    omp_set_num_threads(threads > 0 ? threads : omp_get_num_procs());
-  });
+  return icetraj::capi::guarded(__func__, [&] { icetraj::api::setThreads(threads); });
 }
 
 }  // extern "C"

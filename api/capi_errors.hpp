@@ -1,7 +1,8 @@
 #pragma once
 // The C API's boundary (private to api/): each entry point runs its body in guarded(), which
-// catches every C++ exception, maps it to an icetraj_status and keeps its message for
-// icetraj_last_error() on this thread. Nothing thrown inside the engine crosses into C.
+// catches every C++ exception, maps it to an icetraj_status and keeps its message, prefixed with
+// the entry point's name, for icetraj_last_error() on this thread. Nothing thrown inside the
+// engine crosses into C.
 #include <string>
 
 #include "icetraj.h"
@@ -9,8 +10,9 @@
 
 namespace icetraj::capi {
 
-/// Keeps `message` as this thread's last error and returns `status`.
-icetraj_status fail(icetraj_status status, std::string message);
+/// Keeps "<call>: <message>" (the message alone when it already starts with the call's name) as
+/// this thread's last error and returns `status`.
+icetraj_status fail(const char* call, icetraj_status status, const std::string& message);
 
 /// Clears this thread's last error (a call that succeeds leaves none).
 void clearError();
@@ -23,9 +25,10 @@ icetraj_status errorStatus(const Error& e);
 /// This thread's last error ("" after a call that succeeded).
 const char* lastError();
 
-/// Runs body() (which returns nothing, or throws); ICETRAJ_OK when it returns.
+/// Runs body() (which returns nothing, or throws) for the entry point `call`; ICETRAJ_OK when it
+/// returns.
 template <class Body>
-icetraj_status guarded(Body&& body) noexcept;
+icetraj_status guarded(const char* call, Body&& body) noexcept;
 
 }  // namespace icetraj::capi
 

@@ -76,6 +76,8 @@ icetraj_status icetraj_result_column_name(const icetraj_result* r, int column, c
 /* A numeric column of samples.csv ("t", "x", ..., "kinetic_energy", a varied key, a target's 0/1
  * column), n values (n must equal the sample count). "status" gives the ICETRAJ_LANE_* codes. */
 icetraj_status icetraj_result_column(const icetraj_result* r, const char* name, double* values, int64_t n);
+/* Why a sample failed ("" unless its status is failed): samples.csv's text column "reason". */
+icetraj_status icetraj_result_reason(const icetraj_result* r, int64_t sample, const char** reason);
 /* A target's hit probability and its 95% Wilson interval. */
 icetraj_status icetraj_result_probability(const icetraj_result* r, const char* target, double* p, double* low,
                                           double* high);

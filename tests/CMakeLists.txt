@@ -149,6 +149,7 @@ set_tests_properties(docs_embedding_example PROPERTIES LABELS docs PASS_REGULAR_
 include(${CMAKE_CURRENT_LIST_DIR}/mpi.cmake)
 add_subdirectory(bad_inputs)  # the bad-input corpus (label bad_inputs)
 add_subdirectory(faults)      # kill and --resume (label faults)
+add_subdirectory(capi)        # the C API, its Fortran module and their examples (label capi)
 
 # Flowfields made on first use (flowfield.generate; flowgen): a coarse airfoil and a coarse iced
 # wing are generated afresh (the data folder is emptied first), then flown through.
