@@ -10,7 +10,7 @@
 // the integrator can hold it fixed over a step and locate the switch (discontinuity locking).
 #include <cmath>
 
-#include "kernel/detail/force_inline.hpp"
+#include "kernel/force_inline.hpp"
 
 namespace icetraj::kernel::flat_plate {
 

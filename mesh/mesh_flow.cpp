@@ -7,7 +7,7 @@
 #include <limits>
 #include <vector>
 
-#include "kernel/detail/force_inline.hpp"
+#include "kernel/force_inline.hpp"
 #include "kernel/error.hpp"
 #include "kernel/vec3.hpp"
 #include "mesh/detail/lane_cache.hpp"

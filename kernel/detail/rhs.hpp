@@ -6,7 +6,7 @@
 // piece the state lies in, for discontinuity locking (docs/physics.md: the plate curves jump).
 #include <cmath>
 
-#include "kernel/detail/force_inline.hpp"
+#include "kernel/force_inline.hpp"
 
 #include "kernel/aero_table.hpp"
 #include "kernel/aero_table6.hpp"

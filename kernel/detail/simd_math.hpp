@@ -7,7 +7,7 @@
 // trajectory reaches. Pure arithmetic, no branches, no table.
 #include <cmath>
 
-#include "kernel/detail/force_inline.hpp"
+#include "kernel/force_inline.hpp"
 
 namespace icetraj::kernel::detail {
 

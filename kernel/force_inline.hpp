@@ -1,4 +1,6 @@
 #pragma once
+// (A public header, not detail/: kernel/flat_plate.hpp, which a consumer of the installed package
+// includes, uses these macros.)
 // The right-hand sides must be inlined into the `omp simd` lane loops, or the loops stay
 // scalar (a call per lane): GCC's heuristics decline to inline functions this size by itself.
 // ICETRAJ_LAMBDA_INLINE goes after a lambda's parameter list, for the same reason.
