@@ -11,7 +11,9 @@ std::vector<std::string> footprintAxisNames(const Footprint& fp) {
   return names;
 }
 
-void writeFootprintCsv(const std::filesystem::path& path, const Footprint& fp) {
+void writeFootprintCsv(const std::filesystem::path& path, const Footprint& fp) { writeFileAtomic(path, footprintCsv(fp)); }
+
+std::string footprintCsv(const Footprint& fp) {
   const auto names = footprintAxisNames(fp);
   std::string s;
   for (const auto& n : names) s += n + "_m,";
@@ -46,7 +48,7 @@ void writeFootprintCsv(const std::filesystem::path& path, const Footprint& fp) {
   } else {
     for (const auto& [k, n] : bins) row(k, n);
   }
-  writeFileAtomic(path, s);
+  return s;
 }
 
 }  // namespace icetraj::io

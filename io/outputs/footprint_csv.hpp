@@ -19,5 +19,7 @@ std::vector<std::string> footprintAxisNames(const Footprint& fp);
  * plane normal to x, y and z themselves); probability = count / all samples.
  */
 void writeFootprintCsv(const std::filesystem::path& path, const Footprint& fp);
+/// footprint.csv's text (what writeFootprintCsv writes).
+std::string footprintCsv(const Footprint& fp);
 
 }  // namespace icetraj::io
