@@ -10,6 +10,7 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev librandom123-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
   liblz4-dev liblzma-dev       # LZ4- and LZMA-compressed .vtu files (ParaView offers both)
   python3-matplotlib python3-numpy
+  python3-dev pybind11-dev python3-pybind11 python3-pytest   # the Python module (python/) and its tests
   libopenmpi-dev openmpi-bin   # optional MPI build: cmake -DICETRAJ_ENABLE_MPI=ON (cmake/mpi.cmake)
   libgmsh-dev                  # flowgen: gmsh meshes and the potential-flow solver (cases/airfoil_*, wing_*)
   libcgns-dev                  # CGNS mesh reader (io/readers/optional_libraries.cmake); without it .cgns files are refused
