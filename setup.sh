@@ -6,6 +6,7 @@ cd "$(dirname "$0")"
 
 PACKAGES=(
   cmake g++ make pkg-config
+  gfortran                     # the C API's Fortran module and example (api/fortran, examples/fortran)
   libeigen3-dev libembree-dev libsuitesparse-dev libyaml-cpp-dev
   libgtest-dev libbenchmark-dev librandom123-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
   liblz4-dev liblzma-dev       # LZ4- and LZMA-compressed .vtu files (ParaView offers both)
