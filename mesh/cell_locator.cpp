@@ -456,7 +456,8 @@ void testPackedKind(int kind, const UnstructuredMesh& m, const std::int32_t* cel
 
 Location CellLocator::find(const Vec3& p, std::int32_t hint, const double* xi_start) const {
   // One lane of findBatch: the two give the same bits by construction.
-  const double* start[3] = {xi_start, xi_start + 1, xi_start + 2};
+  // (no arithmetic on a null xi_start: undefined behaviour, which clang's UBSan reports)
+  const double* start[3] = {xi_start, xi_start ? xi_start + 1 : nullptr, xi_start ? xi_start + 2 : nullptr};
   Location L;
   findBatch(1, &p[0], &p[1], &p[2], nullptr, &hint, xi_start ? start : nullptr, &L);
   return L;

@@ -3,7 +3,7 @@
 #   cmake --build <dir> --target icetraj_fuzzers
 # and run one with its seeds:  <dir>/tests/fuzz/fuzz_vtk -max_total_time=30 <copy of tests/fuzz/corpus/vtk>
 # (tests/fuzz/run_fuzzers.sh does that for all of them, as .ci/run does).
-set(ICETRAJ_FUZZ_TARGETS case units aero1d aero6 stl obj vtk vtu gmsh su2 cgns tecplot)
+set(ICETRAJ_FUZZ_TARGETS case units aero1d aero6 stl obj vtk vtu gmsh su2 cgns tecplot field_arrays)
 add_custom_target(icetraj_fuzzers)
 foreach(t ${ICETRAJ_FUZZ_TARGETS})
   add_executable(fuzz_${t} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${t}.cpp)
@@ -11,3 +11,5 @@ foreach(t ${ICETRAJ_FUZZ_TARGETS})
   target_link_options(fuzz_${t} PRIVATE -fsanitize=fuzzer)
   add_dependencies(icetraj_fuzzers fuzz_${t})
 endforeach()
+# field_arrays: a flowfield from a host's arrays through the C API (issue 17).
+target_link_libraries(fuzz_field_arrays PRIVATE icetraj::capi)
