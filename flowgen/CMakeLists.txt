@@ -14,7 +14,8 @@ if(NOT CHOLMOD_INCLUDE_DIR OR NOT CHOLMOD_LIBRARY)
 endif()
 
 file(GLOB ICETRAJ_FLOWGEN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(icetraj_flowgen ${ICETRAJ_FLOWGEN_SOURCES})
+# Static: only icetraj-flowgen (and flowgen_tests) link it; it is not part of the installed package.
+add_library(icetraj_flowgen STATIC ${ICETRAJ_FLOWGEN_SOURCES})
 add_library(icetraj::flowgen ALIAS icetraj_flowgen)
 target_include_directories(icetraj_flowgen PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(icetraj_flowgen SYSTEM PRIVATE ${GMSH_INCLUDE_DIR} ${CHOLMOD_INCLUDE_DIR})
