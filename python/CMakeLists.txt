@@ -79,4 +79,10 @@ if(ICETRAJ_ENABLE_TESTS)
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})  # the README's example
   set_tests_properties(python_pytest python_example_study python_quickstart PROPERTIES
                        LABELS python TIMEOUT 300 ENVIRONMENT "${_env}")
+  # The installed package: imported from a fresh prefix, finding the libraries by its RPATH.
+  add_test(NAME python_installed
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/installed
+                   -DPYTHON=${Python_EXECUTABLE} -DSITE=${ICETRAJ_INSTALL_PYTHONDIR}
+                   -P ${PROJECT_SOURCE_DIR}/tests/python/run_installed.cmake)
+  set_tests_properties(python_installed PROPERTIES LABELS "python;install" TIMEOUT 120)
 endif()
