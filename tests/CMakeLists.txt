@@ -167,3 +167,18 @@ if(TARGET icetraj::flowgen)
     set_tests_properties(smoke_generated_${n} PROPERTIES FIXTURES_REQUIRED flowgen_data LABELS "smoke;flowgen" TIMEOUT 300)
   endforeach()
 endif()
+
+# The installed package as its consumers meet it (label install): cmake --install into a temporary
+# prefix, then tests/downstream/ built against it with find_package(icetraj) and with pkg-config,
+# and the installed programs run (tests/downstream/run_downstream.cmake).
+if(NOT CMAKE_C_COMPILER)
+  find_program(ICETRAJ_DOWNSTREAM_CC NAMES cc gcc clang REQUIRED)
+else()
+  set(ICETRAJ_DOWNSTREAM_CC ${CMAKE_C_COMPILER})
+endif()
+add_test(NAME install_downstream
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${PROJECT_BINARY_DIR}/downstream
+                 -DVERSION=${PROJECT_VERSION} -DCXX=${CMAKE_CXX_COMPILER} -DCC=${ICETRAJ_DOWNSTREAM_CC}
+                 "-DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}" "-DSANITIZE=${ICETRAJ_SANITIZE}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run_downstream.cmake)
+set_tests_properties(install_downstream PROPERTIES LABELS install TIMEOUT 300)
