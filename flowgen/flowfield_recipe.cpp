@@ -8,6 +8,8 @@
 #include <numbers>
 #include <ostream>
 
+#include <unistd.h>
+
 #include "flowgen/geometry.hpp"
 #include "flowgen/meshing.hpp"
 #include "flowgen/potential.hpp"
@@ -85,12 +87,24 @@ void logMesh(std::ostream& log, const MeshedGeometry& m) {
   log << ")\n";
 }
 
+/// The folder the flowfield goes to, made and found writable before the meshing and the solve
+/// (up to minutes): a case in a read-only place, such as an installed share/icetraj/cases, would
+/// otherwise fail only when the field is written.
+void requireWritableFolder(const std::string& vtu_path) {
+  const std::filesystem::path dir = std::filesystem::absolute(vtu_path).parent_path();
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  std::string why;
+  if (ec) why = "cannot create its folder " + dir.string() + ": " + ec.message();
+  else if (::access(dir.c_str(), W_OK) != 0) why = "its folder " + dir.string() + " is not writable: " + io::errnoText();
+  if (!why.empty())
+    throw io::WriteError(vtu_path + ": cannot write: " + why +
+                         " (found before meshing; copy the case and the files it names to a writable folder)");
+}
+
 /// The .vtu: node field "U", the wake sheet left out (it is the solver's cut, not a wall).
 void writeField(mesh::RawMesh& raw, const PotentialResult& r, const std::string& vtu_path) {
   raw.point_data["U"] = mesh::Field{3, r.velocity};
-  const std::filesystem::path p(vtu_path);
-  std::error_code ec;
-  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path(), ec);
   io::VtuWriteOptions wo;
   wo.skip_boundaries = {kWake};
   writeVtu(vtu_path, raw, wo);
@@ -160,6 +174,7 @@ io::Json flowfieldRecord(const io::FlowGenerateSpec& spec, const MeshedGeometry&
 }  // namespace
 
 std::string generateFlowfield(const io::FlowGenerateSpec& spec, const std::string& vtu_path, std::ostream* log) {
+  requireWritableFolder(vtu_path);
   const auto t0 = Clock::now();
   MeshedGeometry meshed = meshGeometry(spec, vtu_path);
   if (log) logMesh(*log, meshed);
