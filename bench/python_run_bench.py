@@ -7,8 +7,10 @@ process finds the heap already grown, which would flatter it):
   batch     icetraj-batch CASE --samples N --no-plots --quiet --out TMP
   run       /usr/bin/python3: import icetraj, load_case(CASE), run(case), nothing written
   run+out   the same with out=TMP (the files icetraj-batch writes, no plots)
-and prints, for each, the process's wall time (start, case, flowfield load, campaign, outputs) and
-the campaign's own wall_time_s (summary.json's), their medians, and the medians' ratios to batch's.
+and prints, for each, the process's wall time (start, case, flowfield load, campaign, outputs), its
+CPU time (user + system, all threads: less disturbed than wall time by other programs on a busy
+machine) and the campaign's own wall_time_s (summary.json's), their medians, and the medians' ratios
+to batch's.
 
     PYTHONPATH=build/python /usr/bin/python3 bench/python_run_bench.py --batch build/tools/icetraj-batch \\
         --case cases/wing_iced.yaml --samples 60000 --repeat 3
@@ -16,6 +18,7 @@ the campaign's own wall_time_s (summary.json's), their medians, and the medians'
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -54,19 +57,21 @@ def main():
         return json.loads(p.stdout)
 
     ways = {"batch": batch, "run": lambda out: run(out, False), "run+out": lambda out: run(out, True)}
-    wall = {k: [] for k in ways}
-    campaign = {k: [] for k in ways}
+    wall, cpu, campaign = ({k: [] for k in ways} for _ in range(3))
     for _ in range(args.repeat):
         for name, f in ways.items():
             with tempfile.TemporaryDirectory() as out:
+                r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
                 t0 = time.perf_counter()
                 campaign[name].append(f(out))
                 wall[name].append(time.perf_counter() - t0)
-    base_wall, base_campaign = statistics.median(wall["batch"]), statistics.median(campaign["batch"])
-    for name in ways:
-        w, c = statistics.median(wall[name]), statistics.median(campaign[name])
-        print(f"{name:8s} process {w:6.3f} s (ratio {w / base_wall:.3f}; {', '.join(f'{t:.3f}' for t in wall[name])})"
-              f"   campaign {c:6.3f} s (ratio {c / base_campaign:.3f}; {', '.join(f'{t:.3f}' for t in campaign[name])})")
+                r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+                cpu[name].append(r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime)
+    for what, times in (("process wall", wall), ("process CPU", cpu), ("campaign wall", campaign)):
+        base = statistics.median(times["batch"])
+        for name in ways:
+            m = statistics.median(times[name])
+            print(f"{what:13s} {name:8s} median {m:7.3f} s  ratio {m / base:.3f}  ({', '.join(f'{t:.3f}' for t in times[name])})")
 
 
 if __name__ == "__main__":
