@@ -49,6 +49,9 @@ void checkContiguous(const py::array& a, const std::string& arg) {
   if (!(a.flags() & py::array::c_style))
     throw InputError(arg + ": the array is not C-contiguous (a slice or a transpose of another); pass "
                            "np.ascontiguousarray(" + arg + ")");
+  if (!(a.flags() & py::detail::npy_api::NPY_ARRAY_ALIGNED_))
+    throw InputError(arg + ": the array's values are not aligned in memory (a view at an odd offset); pass " + arg +
+                     ".copy()");
 }
 
 /// Element i of an integer array of `kind` ('i' or 'u') and `size` bytes, widened.
@@ -78,7 +81,7 @@ void convert(const py::array& a, const std::string& arg, std::vector<T>& out) {
 }  // namespace
 
 std::span<const double> doublesIn(const py::array& a, const std::string& arg, std::initializer_list<py::ssize_t> shape) {
-  if (!a.dtype().is(py::dtype::of<double>()))
+  if (!py::isinstance<py::array_t<double>>(a))  // (numpy's equivalence: native byte order float64)
     throw InputError(arg + ": expected a float64 array, got " + dtypeText(a) + " (np.asarray(" + arg +
                      ", dtype=np.float64) converts it)");
   checkShape(a, arg, shape);
@@ -93,7 +96,7 @@ Indices<T> indicesIn(const py::array& a, const std::string& arg) {
   checkShape(a, arg, {kAny});
   checkContiguous(a, arg);
   Indices<T> r;
-  if (a.dtype().is(py::dtype::of<T>())) {
+  if (py::isinstance<py::array_t<T>>(a)) {
     r.values = {static_cast<const T*>(a.data()), std::size_t(a.size())};
     return r;
   }

@@ -99,6 +99,8 @@ class Case:
         return json.loads(self._impl.json())
 
     def __getitem__(self, key):
+        if not isinstance(key, str):
+            raise KeyError(key)
         v = self.resolved
         for s in _steps(key):
             try:

@@ -74,6 +74,16 @@ def test_wrong_arrays_are_refused_by_name():
     refused("velocity: the array is not C-contiguous", velocity=np.repeat(u, 2, axis=0)[::2])
     refused("velocity: the array is not C-contiguous", velocity=np.asfortranarray(u))
     refused("types: expected an array of integers, got float64", cell_types=types.astype(np.float64))
+    refused("points: expected a float64 array, got >f8", points=points.astype(">f8"))
+    unaligned = np.zeros(points.nbytes + 8, dtype=np.uint8)[1:1 + points.nbytes].view(np.float64).reshape(points.shape)
+    unaligned[...] = points
+    assert not unaligned.flags.aligned
+    refused("points: the array's values are not aligned", points=unaligned)
+    # other integer dtypes are converted (each value checked), and the mesh is the same
+    icetraj.Flowfield.from_arrays(points, types.astype(np.int64), offsets.astype(np.uint32), conn.astype(np.int32), u)
+    big = conn.astype(np.uint64)
+    big[0] = 2**63 + 5
+    refused(r"connectivity\[0\] = 9223372036854775813: out of the range of int64", connectivity=big)
     bad = u.copy()
     bad[17, 1] = np.nan
     refused(r"velocity\[52\] = nan \(node 17\): not finite", velocity=bad)
