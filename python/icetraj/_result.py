@@ -1,4 +1,5 @@
 """Campaigns: run() and what it gives back, as numpy arrays under samples.csv's column names."""
+import functools
 import json
 import os
 
@@ -32,7 +33,6 @@ class Result:
     def __init__(self, impl):
         self._impl = impl
         self.samples = self._samples()
-        self._summary = None
 
     def _samples(self):
         impl = self._impl
@@ -62,7 +62,7 @@ class Result:
         """A target's hit probability and its 95% Wilson interval: (p, low, high)."""
         return self._impl.probability(target)
 
-    @property
+    @functools.cached_property
     def footprint(self):
         table = self._impl.footprint()
         if table is None:
@@ -70,15 +70,13 @@ class Result:
         names, values = table
         return {n: values[:, k].copy() for k, n in enumerate(names)}
 
-    @property
+    @functools.cached_property
     def trajectories(self):
         return [_table(names, values) for _, (names, values) in self._impl.trajectories()]
 
-    @property
+    @functools.cached_property
     def summary(self):
-        if self._summary is None:
-            self._summary = json.loads(self._impl.summary_json)
-        return self._summary
+        return json.loads(self._impl.summary_json)
 
     def to_pandas(self):
         """samples as a pandas DataFrame (needs pandas)."""
