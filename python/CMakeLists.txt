@@ -75,8 +75,9 @@ if(ICETRAJ_ENABLE_TESTS)
            COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/inlet_study.py --samples 400 --points 5
                    --png ${CMAKE_CURRENT_BINARY_DIR}/inlet_study.png
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # The README's example, from the source folder as the README runs it (it writes nothing).
   add_test(NAME python_quickstart COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/quickstart.py
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})  # the README's example
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(python_pytest python_example_study python_quickstart PROPERTIES
                        LABELS python TIMEOUT 300 ENVIRONMENT "${_env}")
   # The installed package: imported from a fresh prefix, finding the libraries by its RPATH.
