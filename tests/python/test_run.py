@@ -119,7 +119,7 @@ def test_to_pandas(source_dir):
 
 def test_the_gil_is_released_while_the_campaign_runs(source_dir):
     case = icetraj.load_case(source_dir / "cases/uniform_2d_square_mc.yaml")
-    case["monte_carlo.samples"] = 6000
+    case["monte_carlo.samples"] = 20000
     ticks = []
     done = threading.Event()
 
