@@ -43,7 +43,10 @@ Field Field::read(const std::string& path, const ReadOptions& options) {
   mesh::MeshOptions mo;
   mo.velocity.clear();
   std::istringstream names(options.velocity.empty() ? std::string("U") : options.velocity);
-  for (std::string name; std::getline(names, name, ',');) mo.velocity.push_back(name);
+  for (std::string name; std::getline(names, name, ',');) {
+    const auto first = name.find_first_not_of(' '), last = name.find_last_not_of(' ');  // ("Ux, Uy, Uz")
+    mo.velocity.push_back(first == std::string::npos ? std::string() : name.substr(first, last - first + 1));
+  }
   if (mo.velocity.size() != 1 && mo.velocity.size() != 3)
     throw InputError("velocity = \"" + options.velocity + "\": one field name, or three (\"Ux,Uy,Uz\")");
   mo.length_scale = options.length_scale;

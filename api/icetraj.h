@@ -18,7 +18,12 @@
  *   used by two threads at once, except that a field may be sampled and advanced through by several
  *   threads at once (icetraj_field_sample, icetraj_batch_advance with distinct batches) as long as
  *   no thread changes it (icetraj_field_set_velocity, icetraj_field_set_density) meanwhile.
- *   icetraj_set_threads is process-wide.
+ *   icetraj_version, icetraj_last_error and icetraj_set_threads may be called from any thread at
+ *   any time. icetraj_run and icetraj_field_sample use OpenMP threads (icetraj_set_threads);
+ *   icetraj_batch_advance runs on the calling thread (a host may advance distinct batches on its
+ *   own threads).
+ * - Output pointers (out, name, json, ...) must not be NULL unless the call says they may be.
+ *   A failed call sets *out to NULL.
  * Full reference: docs/api.md.
  */
 #ifndef ICETRAJ_H
@@ -46,7 +51,9 @@ typedef enum icetraj_status {
 const char* icetraj_version(void);
 /* This thread's message for the last call that did not return ICETRAJ_OK ("" when none failed). */
 const char* icetraj_last_error(void);
-/* The OpenMP threads that campaigns, sampling and batch advances use; 0: all cores (the default). */
+/* The OpenMP threads that icetraj_run and icetraj_field_sample use, for every thread of the
+ * process; 0 (the default): OpenMP's own count (OMP_NUM_THREADS, else every core). Each call sets
+ * the count for its own parallel regions and puts the calling thread's setting back after. */
 icetraj_status icetraj_set_threads(int threads);
 
 /* ---- Cases and campaigns ----------------------------------------------------------------------- */
@@ -70,7 +77,8 @@ void icetraj_case_free(icetraj_case* c);
  * (samples.csv, summary.json, ... as icetraj-batch does); NULL writes nothing. threads: 0 for
  * icetraj_set_threads' value. Results are bit for bit those icetraj-batch writes for the case. */
 icetraj_status icetraj_run(const icetraj_case* c, const char* out_dir, int threads, icetraj_result** out);
-/* Rows (samples) and columns of the result: the columns of samples.csv, by name. */
+/* Rows (samples) and columns of the result: the columns of samples.csv, by name (either output
+ * may be NULL). */
 icetraj_status icetraj_result_size(const icetraj_result* r, int64_t* samples, int* columns);
 icetraj_status icetraj_result_column_name(const icetraj_result* r, int column, const char** name);
 /* A numeric column of samples.csv ("t", "x", ..., "kinetic_energy", a varied key, a target's 0/1
@@ -78,7 +86,7 @@ icetraj_status icetraj_result_column_name(const icetraj_result* r, int column, c
 icetraj_status icetraj_result_column(const icetraj_result* r, const char* name, double* values, int64_t n);
 /* Why a sample failed ("" unless its status is failed): samples.csv's text column "reason". */
 icetraj_status icetraj_result_reason(const icetraj_result* r, int64_t sample, const char** reason);
-/* A target's hit probability and its 95% Wilson interval. */
+/* A target's hit probability and its 95% Wilson interval (p, low, high may be NULL). */
 icetraj_status icetraj_result_probability(const icetraj_result* r, const char* target, double* p, double* low,
                                           double* high);
 /* summary.json's content. */
@@ -99,25 +107,27 @@ icetraj_status icetraj_field_uniform(const double u[3], icetraj_field** out);
 icetraj_status icetraj_field_read(const char* path, const char* velocity, double length_scale, double velocity_scale,
                                   icetraj_field** out);
 
-/* A mesh from the host's arrays. dimension: 2 (triangles, quads; z = 0) or 3. */
+/* A mesh from the host's arrays, given piece by piece (nodes first), each checked as it comes.
+ * dimension: 2 (triangles, quads in the x-y plane; z is ignored) or 3. */
 icetraj_status icetraj_field_builder_new(int dimension, icetraj_field_builder** out);
-/* n nodes, xyz[3 n] in m. */
+/* n nodes, xyz[3 n] in m, finite. Once per builder. */
 icetraj_status icetraj_field_builder_nodes(icetraj_field_builder* b, int64_t n, const double* xyz);
 /* n cells: VTK cell type ids (5 triangle, 9 quad, 10 tetra, 12 hexahedron, 13 wedge, 14 pyramid),
  * offsets[n + 1] (offsets[0] = 0, cell i's nodes at connectivity[offsets[i] .. offsets[i+1]-1]),
  * connectivity (node indices). */
 icetraj_status icetraj_field_builder_cells(icetraj_field_builder* b, int64_t n, const int32_t* types,
                                            const int64_t* offsets, const int64_t* connectivity);
-/* A named set of boundary faces (lines in 2D, triangles and quads in 3D) given the same way;
- * is_wall: 1 for a wall that fragments strike, 0 for an open boundary (far field, symmetry). */
+/* A named set of boundary faces (3 lines in 2D; 5 triangles, 9 quads in 3D) given the same way;
+ * is_wall: 1 for a wall that fragments strike (status impact, its name in icetraj_batch_event),
+ * 0 for an open boundary (far field, symmetry). Hull faces no set names are open. */
 icetraj_status icetraj_field_builder_boundary(icetraj_field_builder* b, const char* name, int is_wall, int64_t n,
                                               const int32_t* types, const int64_t* offsets,
                                               const int64_t* connectivity);
 /* Node velocity u[3 n] in m/s (required), and optional node density rho[n] in kg/m^3. */
 icetraj_status icetraj_field_builder_velocity(icetraj_field_builder* b, int64_t n, const double* u);
 icetraj_status icetraj_field_builder_density(icetraj_field_builder* b, int64_t n, const double* rho);
-/* Outside the mesh: ICETRAJ_OUTSIDE_STOP (lanes end, status left_domain; the default) or
- * ICETRAJ_OUTSIDE_FREESTREAM (lanes fly on in freestream[3] m/s). */
+/* Outside the mesh: ICETRAJ_OUTSIDE_STOP (lanes end, status left_domain; the default;
+ * freestream may be NULL) or ICETRAJ_OUTSIDE_FREESTREAM (lanes fly on in freestream[3] m/s). */
 enum { ICETRAJ_OUTSIDE_STOP = 0, ICETRAJ_OUTSIDE_FREESTREAM = 1 };
 icetraj_status icetraj_field_builder_outside(icetraj_field_builder* b, int policy, const double freestream[3]);
 /* Checks everything (the messages name the argument and index: a node out of range, an inverted
@@ -125,15 +135,20 @@ icetraj_status icetraj_field_builder_outside(icetraj_field_builder* b, int polic
 icetraj_status icetraj_field_build(icetraj_field_builder* b, icetraj_field** out);
 void icetraj_field_builder_free(icetraj_field_builder* b);
 
-/* Replaces the node velocity (u[3 n], n the node count) or density in place, as a host solver
- * does at each of its time levels: the mesh and its locator are kept. */
+/* Replaces the node velocity (u[3 n] m/s, n the node count, the host's node order) or density
+ * (rho[n] kg/m^3) in place, as a host solver does at each of its time levels: the mesh and its
+ * locator are kept, and batches stepped before read the new air from their next step on. A
+ * uniform field takes n = 1 (its velocity) and no density. Not while another thread samples or
+ * advances through f. */
 icetraj_status icetraj_field_set_velocity(icetraj_field* f, int64_t n, const double* u);
 icetraj_status icetraj_field_set_density(icetraj_field* f, int64_t n, const double* rho);
-/* Node and cell counts (0 for a uniform field), and the boundary names. */
+/* Node and cell counts (0 for a uniform field), and the boundary names (outputs may be NULL). */
 icetraj_status icetraj_field_size(const icetraj_field* f, int64_t* nodes, int64_t* cells, int* boundaries);
 icetraj_status icetraj_field_boundary_name(const icetraj_field* f, int boundary, const char** name);
-/* Velocity at n points (xyz[3 n] in, uvw[3 n] out, m/s) on all threads; cell[n] (may be NULL):
- * the cell holding each point, -1 outside (uvw then NaN, or the freestream). */
+/* Velocity at n points (xyz[3 n] in, finite; uvw[3 n] out, m/s) on OpenMP threads; cell[n] (may
+ * be NULL): the host's index of the cell holding each point, -1 where none does. Outside the mesh
+ * uvw is NaN (ICETRAJ_OUTSIDE_STOP) or the freestream; behind a wall, NaN. A uniform field gives
+ * its velocity and cell -1. */
 icetraj_status icetraj_field_sample(const icetraj_field* f, int64_t n, const double* xyz, double* uvw,
                                     int64_t* cell);
 void icetraj_field_free(icetraj_field* f);
@@ -159,17 +174,22 @@ typedef enum icetraj_lane_status {
   ICETRAJ_LANE_FAILED = 5       /* its state became non-finite */
 } icetraj_lane_status;
 
-/* n lanes of one model and aerodynamic model. */
+/* n lanes (n >= 1) of one model and an aerodynamic model of that model (the plate models:
+ * FLAT_PLATE_EMPIRICAL for 3/4-DOF, FLAT_PLATE_6DOF for 6-DOF; SPHERE_DRAG and NONE for any).
+ * 3-DOF lanes move in the x-y plane (z and w stay as set). */
 icetraj_status icetraj_batch_new(icetraj_model model, icetraj_aero aero, int64_t n, icetraj_batch** out);
-/* Integration settings: the RK4 step dt (s), t_max (s), gravity g[3] (m/s^2), the air density (kg/m^3)
- * where the field gives none. Defaults: 1e-4 s, 5 s, (0, -9.80665, 0), 1.225. */
+/* Integration settings: the RK4 step dt (s), t_max (s), gravity g[3] (m/s^2; NULL: the default),
+ * the air density (kg/m^3) where the field gives none. Defaults: 1e-4 s, 5 s, (0, -9.80665, 0),
+ * 1.225. Lanes reaching t_max end with status timeout. */
 icetraj_status icetraj_batch_set_integration(icetraj_batch* b, double dt, double t_max, const double gravity[3],
                                              double air_density);
 /* A stop plane (point[3], normal[3]): a lane that crosses it ends with status crossed. */
 icetraj_status icetraj_batch_set_stop_plane(icetraj_batch* b, const double point[3], const double normal[3]);
 /* Per-lane parameters by name, n values (n = the lane count): "mass" (kg), "ixx" "iyy" "izz" "ixy"
- * "iyz" "ixz" (kg m^2, body axes), "area" (m^2), "chord" (m), "damping_x" "damping_y" "damping_z"
- * (N m s), "lift_factor", "drag_factor". */
+ * "iyz" "ixz" (kg m^2, body axes; the tensor's entries, products with their minus sign), "area"
+ * (m^2), "chord" (m), "damping_x" "damping_y" "damping_z" (N m s), "lift_factor", "drag_factor",
+ * "air_density" (kg/m^3; 0: the batch's). They take effect at icetraj_batch_start. Defaults: a
+ * 1 kg, 1 m^2 plate of unit inertia. */
 icetraj_status icetraj_batch_set_param(icetraj_batch* b, const char* name, int64_t n, const double* values);
 /* Mass properties of a plate of the given shape (thesis section 3.3) for every lane: side
  * lengths (m; breadth ignored for a square plate), thickness (m), density (kg/m^3). */
@@ -183,13 +203,18 @@ icetraj_status icetraj_batch_set_state(icetraj_batch* b, const char* name, int64
 icetraj_status icetraj_batch_get_state(const icetraj_batch* b, const char* name, int64_t n, double* values);
 /* Makes every lane active from the state and time set (status active, event cleared). */
 icetraj_status icetraj_batch_start(icetraj_batch* b);
-/* Advances every active lane by whole steps of dt while its time stays <= t_end, in field f.
- * Calling it once per host step gives the trajectory of one call over the whole interval. */
+/* Advances every active lane by whole steps of dt while its time t stays within t_end, in field f:
+ * a lane steps while t + dt <= t_end + 1e-6 dt (the slack absorbs the round-off that adding dt
+ * leaves in t, so that a host step of a whole number of dt gives that many steps; a lane that was
+ * behind ends the call within dt of t_end). Calling it once per host step gives the lanes the bits of one
+ * call over the whole interval, when the field does not change. Lanes at different times each
+ * catch up. On the calling thread. ICETRAJ_ERROR_STATE before icetraj_batch_start. */
 icetraj_status icetraj_batch_advance(icetraj_batch* b, const icetraj_field* f, double t_end);
-/* Lane statuses (ICETRAJ_LANE_*), n = the lane count. */
+/* Lane statuses (ICETRAJ_LANE_*), n = the lane count (after icetraj_batch_start). */
 icetraj_status icetraj_batch_status(const icetraj_batch* b, int64_t n, int32_t* status);
 /* Where lane i ended: time t (s), position xyz[3] (m), velocity uvw[3] (m/s), and for an impact
- * the boundary's name (NULL otherwise). Any output pointer may be NULL. */
+ * the boundary's name (NULL otherwise; the string is the batch's until its next start or advance).
+ * Any output pointer may be NULL. ICETRAJ_ERROR_STATE while the lane is active. */
 icetraj_status icetraj_batch_event(const icetraj_batch* b, int64_t lane, double* t, double xyz[3], double uvw[3],
                                    const char** boundary);
 void icetraj_batch_free(icetraj_batch* b);

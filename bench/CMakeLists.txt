@@ -15,6 +15,7 @@ foreach(b ${_benches})
   get_filename_component(n ${b} NAME_WE)
   icetraj_add_benchmark(${n})
 endforeach()
+target_link_libraries(capi_bench PRIVATE icetraj::capi)  # the C API against the C++ batch (issue 17)
 
 find_package(VTK COMPONENTS CommonCore CommonDataModel QUIET)
 if(VTK_FOUND)

@@ -32,4 +32,11 @@ if(ICETRAJ_HAVE_FORTRAN)
   target_link_libraries(example_fortran_host_solver PRIVATE icetraj::fortran)
   add_test(NAME capi_example_fortran COMMAND example_fortran_host_solver)
   set_tests_properties(capi_example_fortran PROPERTIES LABELS capi)
+  if(ICETRAJ_SANITIZE MATCHES "address")
+    # libgfortran copies a format string with strndup(format, its length): a Fortran string has no
+    # NUL, and ASan's strict_string_checks (.ci/run's ASAN_OPTIONS) reads past it in the interceptor,
+    # a report in libgfortran, not here. The example runs with every other check.
+    set_tests_properties(capi_example_fortran PROPERTIES ENVIRONMENT
+                         "ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=0")
+  endif()
 endif()
