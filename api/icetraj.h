@@ -67,7 +67,7 @@ icetraj_status icetraj_case_load(const char* path, icetraj_case** out);
 icetraj_status icetraj_case_from_yaml(const char* yaml, const char* base_dir, icetraj_case** out);
 /* Sets one key by its case-file path and value text with its unit, as a case file writes it:
  * ("fragment.thickness", "0.3 in"), ("monte_carlo.samples", "5000"), ("release.position",
- * "[-0.3, 0.4, 0] ft"). The whole case is checked again; on an error the case is unchanged. */
+ * "[-0.3 ft, 0.4 ft, 0]"). The whole case is checked again; on an error the case is unchanged. */
 icetraj_status icetraj_case_set(icetraj_case* c, const char* key, const char* value);
 /* The resolved case as JSON (SI), the "case" member of summary.json. */
 icetraj_status icetraj_case_json(const icetraj_case* c, const char** json);

@@ -56,13 +56,18 @@ std::vector<Step> keySteps(const std::string& k, const std::string& label) {
   }
 }
 
-/// The override's value text as a YAML node (one document; empty text is null).
+/// The override's value text as a YAML node (empty text is null), read as the value of a key in a
+/// case file: indented under "v:". (Read alone, yaml-cpp takes the first node of the text and
+/// drops what follows it: "[1, 2, 0] ft" would be [1, 2, 0] in the unit system's unit.)
 YAML::Node valueNode(const CaseOverride& o, const std::string& label) {
   if (const int second = secondDocumentLine(o.value); second > 0)
     overrideFail(o.key, "the value holds a second YAML document (a --- at its line " + std::to_string(second) + ")",
                  label);
+  std::string text = "v:\n  ";
+  for (const char ch : o.value) text += ch == '\n' ? std::string("\n  ") : std::string(1, ch);
   try {
-    return YAML::Load(o.value);
+    const YAML::Node wrapped = YAML::Load(text);
+    return wrapped["v"];
   } catch (const YAML::Exception& e) {
     overrideFail(o.key, "invalid YAML in the value: " + e.msg, label);
   }

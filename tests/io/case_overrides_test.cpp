@@ -123,6 +123,17 @@ TEST(CaseOverrides, MalformedPathsAndValuesNameTheOverride) {
   EXPECT_NE(messageOf({{"fragment.thickness", "[1, 2"}}).find("fragment.thickness: invalid YAML in the value"),
             std::string::npos);
   EXPECT_NE(messageOf({{"fragment.thickness", "1 in\n---\n2 in"}}).find("second YAML document"), std::string::npos);
+  // A unit after a list is not YAML (as in a case file): refused, not read as bare numbers.
+  EXPECT_NE(messageOf({{"release.position", "[1, 2, 0] ft"}}).find("release.position: invalid YAML in the value"),
+            std::string::npos)
+      << messageOf({{"release.position", "[1, 2, 0] ft"}});
+  // Block-style values, over several lines, as a case file nests them.
+  EXPECT_DOUBLE_EQ(withOverrides({{"stop.plane", "axis: x\nat: 20 ft"}, {"targets[0].circle.center[0]", "20 ft"}})
+                       .stop.plane->point[0],
+                   20 * kFt);
+  EXPECT_EQ(withOverrides({{"monte_carlo.vary", "fragment.length:\n  uniform: [0.2 ft, 0.3 ft]\n# a comment"}})
+                .monte_carlo->vary.size(),
+            1u);
   EXPECT_NE(messageOf({{"fragment.thickness.x", "1"}}).find("fragment.thickness is \"1.44 in\", not a mapping"),
             std::string::npos)
       << messageOf({{"fragment.thickness.x", "1"}});
