@@ -50,6 +50,8 @@ def test_a_bad_value_is_refused_with_the_case_files_message_and_changes_nothing(
         square["monte_carlo.samples"] = 0
     with pytest.raises(icetraj.InputError, match="key path"):
         square["fragment..thickness"] = 1
+    with pytest.raises(icetraj.InputError, match="release.position: invalid YAML in the value"):
+        square["release.position"] = "[1, 2, 0] ft"  # as in a case file: units go with each number
 
 
 def plate_dict():
