@@ -26,17 +26,31 @@ target_compile_options(example_c_host_solver PRIVATE -Wall -Wextra -pedantic)
 target_link_libraries(example_c_host_solver PRIVATE icetraj::capi m)
 add_test(NAME capi_example_c COMMAND example_c_host_solver)
 set_tests_properties(capi_example_c PROPERTIES LABELS capi)
+# The README's examples, verbatim (examples/c/quickstart.c, examples/fortran/quickstart.f90), run
+# from the source folder (their case path is cases/...).
+add_executable(example_c_quickstart ${PROJECT_SOURCE_DIR}/examples/c/quickstart.c)
+set_target_properties(example_c_quickstart PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+target_compile_options(example_c_quickstart PRIVATE -Wall -Wextra -pedantic)
+target_link_libraries(example_c_quickstart PRIVATE icetraj::capi)
+add_test(NAME capi_quickstart_c COMMAND example_c_quickstart WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(capi_quickstart_c PROPERTIES LABELS capi PASS_REGULAR_EXPRESSION "P\\(engine_inlet\\) = 0\\.[0-9]+")
 if(ICETRAJ_HAVE_FORTRAN)
   add_executable(example_fortran_host_solver ${PROJECT_SOURCE_DIR}/examples/fortran/host_solver.f90)
   target_compile_options(example_fortran_host_solver PRIVATE -std=f2003 -Wall -Wextra -pedantic)
   target_link_libraries(example_fortran_host_solver PRIVATE icetraj::fortran)
   add_test(NAME capi_example_fortran COMMAND example_fortran_host_solver)
   set_tests_properties(capi_example_fortran PROPERTIES LABELS capi)
+  add_executable(example_fortran_quickstart ${PROJECT_SOURCE_DIR}/examples/fortran/quickstart.f90)
+  target_compile_options(example_fortran_quickstart PRIVATE -std=f2003 -Wall -Wextra -pedantic)
+  target_link_libraries(example_fortran_quickstart PRIVATE icetraj::fortran)
+  add_test(NAME capi_quickstart_fortran COMMAND example_fortran_quickstart WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(capi_quickstart_fortran PROPERTIES LABELS capi
+                       PASS_REGULAR_EXPRESSION "P\\(engine_inlet\\) = 0\\.[0-9]+")
   if(ICETRAJ_SANITIZE MATCHES "address")
     # libgfortran copies a format string with strndup(format, its length): a Fortran string has no
     # NUL, and ASan's strict_string_checks (.ci/run's ASAN_OPTIONS) reads past it in the interceptor,
     # a report in libgfortran, not here. The example runs with every other check.
-    set_tests_properties(capi_example_fortran PROPERTIES ENVIRONMENT
+    set_tests_properties(capi_example_fortran capi_quickstart_fortran PROPERTIES ENVIRONMENT
                          "ASAN_OPTIONS=abort_on_error=1:detect_leaks=1:strict_string_checks=0")
   endif()
 endif()
