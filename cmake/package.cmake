@@ -15,7 +15,8 @@ else()
   set(ICETRAJ_SOVERSION ${PROJECT_VERSION_MAJOR})
 endif()
 
-# A library without a type (the C API's) is shared too; flowgen, used by one program, says STATIC.
+# A library without a type (the C API's, its Fortran module's) is shared too; flowgen, which one
+# program links, says STATIC.
 set(BUILD_SHARED_LIBS ON)
 
 # Installed programs find the libraries by a path relative to themselves, so the prefix can move
