@@ -205,13 +205,16 @@ void Batch::advance(const Field& f, double t_end) {
   if (!started_) throw StateError("the batch is not started (start)");
   if (std::isnan(t_end)) throw InputError("t_end = nan: not a time");
   const kernel::Integrator integrator(cfg_, f.flow());
+  const mesh::MeshFlowField* m = f.meshFlow();
+  if (!m) {  // (no walls: no impacts to name)
+    integrator.advance(lanes_, t_end);
+    return;
+  }
   const std::size_t n = params_.size();
   before_.resize(n);
   for (std::size_t i = 0; i < n; ++i) before_[i] = lanes_.status(i);
   integrator.advance(lanes_, t_end);
   // the boundaries of the impacts of this call, while their field is at hand
-  const mesh::MeshFlowField* m = f.meshFlow();
-  if (!m) return;
   for (std::size_t i = 0; i < n; ++i) {
     if (before_[i] != kernel::Status::Active || lanes_.status(i) != kernel::Status::Impact) continue;
     const int b = m->hullFaceAt(lanes_.event(i).state.position, lanes_.cell()[i]).boundary;

@@ -3,7 +3,7 @@
 // ParticleBatch, as a C++ host or the campaign driver steps it), both in one binary. 6-DOF plates,
 // in uniform air and in a mesh flowfield built from the same arrays (a 24^3 mixed block mesh, the
 // C API's field from its arrays, the C++ one from buildMesh), host steps of 1 and 10 RK4 steps of
-// 1e-4 s. Every 50 host steps the fragments are put back where they started (timing paused), so
+// 1e-4 s; BM_CapiUniform/0 is a call with no step due (what a call costs by itself). Every 50 host steps the fragments are put back where they started (timing paused), so
 // that the lanes stay in the mesh and warm, as a host's do between its steps.
 //   capi_bench --benchmark_repetitions=5 --benchmark_filter=Mesh
 #include <benchmark/benchmark.h>
@@ -202,7 +202,7 @@ void BM_CapiMesh(benchmark::State& st) {
 
 // (pairs side by side: the C++ batch, then the C API on the same work)
 BENCHMARK(BM_CxxUniform)->Arg(1)->Arg(10)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_CapiUniform)->Arg(1)->Arg(10)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CapiUniform)->Arg(0)->Arg(1)->Arg(10)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CxxMesh)->Arg(1)->Arg(10)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_CapiMesh)->Arg(1)->Arg(10)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

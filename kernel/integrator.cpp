@@ -780,24 +780,20 @@ void Integrator::step(ParticleBatch& batch) const {
 }
 
 namespace {
-/// The active lanes of b against a time limit (advance): whether any and whether all are due,
-/// and the latest time among them. One branch-free pass (a host may advance 4096 lanes by a
-/// step of dt per call, and the scan must cost little beside the step).
-struct DueScan {
-  bool any = false, all = true;
-  double latest = -std::numeric_limits<double>::infinity();
+/// How many lanes are active, and how many of those are due (t + h <= limit): one pass that
+/// vectorises (a host may advance 4096 lanes by one step of dt per call, and this pass runs before
+/// every step: it must cost little beside it, as Integrator::run's activeCount does).
+struct DueCount {
+  std::int64_t active = 0, due = 0;
 };
-DueScan scanDue(std::size_t n, const Status* status, const double* t, double h, double limit) {
-  int any = 0, all = 1;
-  double latest = -std::numeric_limits<double>::infinity();
+DueCount countDue(std::size_t n, const Status* status, const double* t, double h, double limit) {
+  std::int64_t active = 0, due = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const int active = status[i] == Status::Active;
-    const int due = t[i] + h <= limit;
-    any |= active & due;
-    all &= (active ^ 1) | due;
-    latest = active && t[i] > latest ? t[i] : latest;
+    const bool a = status[i] == Status::Active;
+    active += a;
+    due += a & (t[i] + h <= limit);
   }
-  return {any != 0, all != 0, latest};
+  return {active, due};
 }
 }  // namespace
 
@@ -808,18 +804,12 @@ std::int64_t Integrator::advance(ParticleBatch& b, double t_end) const {
   std::int64_t steps = 0;
   std::vector<std::uint32_t> waiting;  // (only when lanes of different times are not all due)
   for (;;) {
-    const DueScan due = scanDue(b.n_, b.status_.data(), b.t_.data(), h, limit);
-    if (!due.any) return steps;
-    if (due.all) {
-      // Every active lane steps until the latest of them is no longer due; each adds h to its
-      // time as `latest` does here, bit for bit. (A lane that ends leaves `latest` an upper bound.)
-      double latest = due.latest;
-      while (latest + h <= limit && b.activeCount() > 0) {
-        step(b);
-        latest += h;
-        ++steps;
-      }
-      continue;  // lanes behind the latest may still be due
+    const DueCount due = countDue(b.n_, b.status_.data(), b.t_.data(), h, limit);
+    if (due.due == 0) return steps;
+    if (due.due == due.active) {  // every active lane steps (lanes of one time: the usual case)
+      step(b);
+      ++steps;
+      continue;
     }
     // Some active lanes are ahead: they wait one step as if inactive (status Timeout meanwhile;
     // step() leaves an inactive lane's state, time and cell as they are, bit for bit). Their last
