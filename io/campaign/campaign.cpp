@@ -12,6 +12,7 @@
 
 #include "io/campaign/detail/campaign_run.hpp"
 #include "io/common/files.hpp"
+#include "io/results/criteria_eval.hpp"
 #include "kernel/error.hpp"
 
 namespace icetraj::io {
@@ -88,7 +89,7 @@ void resumeStopRule(CampaignRun& run) {
   const CampaignPlan& plan = run.plan;
   if (run.root) {
     for (std::int64_t i = 0; i < run.kept; ++i) {
-      if (plan.rule.on) run.stop_hits += run.res.samples[static_cast<std::size_t>(i)].hits.at(plan.rule.target);
+      if (plan.rule.on) run.stop_hits += plan.rule.counts(run.res.samples[static_cast<std::size_t>(i)]);
       const std::int64_t b = i + 1;
       if ((b % plan.chunk == 0 || b == plan.n) && plan.rule.met(run.stop_hits, b)) {
         if (b != run.kept)
@@ -129,10 +130,12 @@ void settleResult(CampaignRun& run) {
     res.samples.resize(static_cast<std::size_t>(rows));
     if (static_cast<std::int64_t>(res.trajectories.size()) > rows) res.trajectories.resize(static_cast<std::size_t>(rows));
     if (run.plan.rule.on) res.stop_ci_halfwidth = wilsonHalfWidth(run.stop_hits, rows);
-    char note[160] = "";
+    char note[200] = "";
+    std::string judged = run.plan.rule.on ? run.c.targets[run.plan.rule.target].name : std::string();
+    if (run.plan.rule.criterion >= 0) judged = criterionColumnNames(run.c.targets)[std::size_t(run.plan.rule.criterion)];
     if (res.stopped_early)
-      std::snprintf(note, sizeof note, "stopped early: %s 95%% half-width %.4g < %.4g",
-                    run.c.targets[run.plan.rule.target].name.c_str(), res.stop_ci_halfwidth, run.plan.rule.halfwidth);
+      std::snprintf(note, sizeof note, "stopped early: %s 95%% half-width %.4g < %.4g", judged.c_str(),
+                    res.stop_ci_halfwidth, run.plan.rule.halfwidth);
     run.progress->update(rows, true, res.stopped_early ? note : nullptr);
   }
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - run.started).count();

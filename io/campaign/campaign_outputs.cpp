@@ -105,6 +105,7 @@ void writeOutputs(CampaignRun& run) {
   const std::optional<ImpactTally> impacts = impactTally(run);
   const CampaignTally tally = summarize(run, impacts);
   if (tally.footprint()) writeFootprintCsv(dir / "footprint.csv", *tally.footprint());
+  if (writesExceedance(run.c)) writeExceedanceCsv(dir / "exceedance.csv", run.c, res.samples);
   if (const auto* mesh_flow = dynamic_cast<const mesh::MeshFlowField*>(&run.setup.flow()))
     writeImpactsVtu((dir / "impacts.vtu").string(), *mesh_flow, *impacts);
   writeTrajectories(dir, res.trajectories, run.c.model);

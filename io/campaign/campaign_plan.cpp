@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "io/results/criteria_eval.hpp"
 #include "kernel/error.hpp"
 
 namespace icetraj::io::detail {
@@ -36,7 +37,18 @@ StopRule stopRuleOf(const Case& c) {
     throw InputError("monte_carlo.stop_when.target: no target is named \"" + sw.target + "\" (" + where(c) + ")");
   if (!(sw.ci_halfwidth > 0 && sw.ci_halfwidth <= 0.5))
     throw InputError("monte_carlo.stop_when.ci_halfwidth must be in (0, 0.5] (" + where(c) + ")");
-  return StopRule{true, static_cast<std::size_t>(it - c.targets.begin()), sw.ci_halfwidth, sw.min_samples};
+  StopRule rule{true, static_cast<std::size_t>(it - c.targets.begin()), sw.ci_halfwidth, sw.min_samples};
+  if (!sw.criterion.empty()) {
+    const std::vector<CriterionColumn> cols = criterionColumns(c.targets);
+    const auto col = std::find_if(cols.begin(), cols.end(), [&](const CriterionColumn& k) {
+      return k.target == rule.target && c.targets[k.target].criteria[k.criterion].name == sw.criterion;
+    });
+    if (col == cols.end())
+      throw InputError("monte_carlo.stop_when.criterion: target \"" + sw.target + "\" has no criterion named \"" +
+                       sw.criterion + "\" (" + where(c) + ")");
+    rule.criterion = col - cols.begin();
+  }
+  return rule;
 }
 
 /// Every result is kept until the tallies: refuses a count that memory cannot hold.

@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "io/campaign/detail/plan.hpp"
+#include "io/results/criteria_eval.hpp"
 #include "kernel/batch.hpp"
 #include "kernel/error.hpp"
 #include "kernel/rotation.hpp"
@@ -59,6 +60,7 @@ SampleResult harvest(const LaneSetup& lanes, const kernel::ParticleBatch& b, std
   if (r.status == Status::Crossed && lanes.frame)
     for (std::size_t k = 0; k < c.targets.size(); ++k)
       r.hits[k] = targetContains(c.targets[k], *lanes.frame, r.position, lanes.dims) ? 1 : 0;
+  r.criteria = criterionFlags(c.targets, r);  // (empty without criteria)
   // The kernel flags both a non-finite state and a flowfield that could not be evaluated (a mesh
   // cell's Newton inversion that did not converge) with kFlowFailed; only mesh fields can fail to
   // evaluate, so elsewhere the reason is the state.
@@ -84,6 +86,7 @@ SampleResult invalidSample(const CampaignSetup& setup, std::int64_t sample, cons
   r.velocity = c.release.velocity;
   r.speed_rel = r.kinetic_energy = r.mass = std::numeric_limits<double>::quiet_NaN();
   r.hits.assign(c.targets.size(), 0);
+  r.criteria = criterionFlags(c.targets, r);
   std::string why = what;
   if (const std::size_t k = why.find(" (got"); k != std::string::npos) why.resize(k);
   r.reason = "invalid sampled inputs: " + why;

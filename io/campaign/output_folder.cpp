@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "io/common/files.hpp"
+#include "io/results/criteria_eval.hpp"
 #include "kernel/error.hpp"
 
 namespace icetraj::io::detail {
@@ -103,7 +104,7 @@ std::int64_t OutputFolder::keepRows(std::vector<SampleResult>& samples) {
   if (case_.monte_carlo)
     for (const auto& v : case_.monte_carlo->vary) varied_keys.push_back(v.key);
   for (const auto& t : case_.targets) target_names.push_back(t.name);
-  std::vector<SampleResult> rows = readSamplesCsv(csv_path_, varied_keys, target_names);
+  std::vector<SampleResult> rows = readSamplesCsv(csv_path_, varied_keys, target_names, criterionColumnNames(case_.targets));
   const auto kept = static_cast<std::int64_t>(rows.size());
   if (kept != writer_->rows() || kept > ck_.samples_requested)
     throw Error("cannot resume " + dir_.string() + ": samples.csv has " + std::to_string(writer_->rows()) +
@@ -136,7 +137,7 @@ void OutputFolder::startOver() {
   // of a run with more samples) is mistaken for this run's. Other files stay.
   removeStaleTemporaries(dir_);
   std::error_code ec;
-  for (const char* f : {"samples.csv", "summary.json", "footprint.csv", "impacts.vtu"}) fs::remove(dir_ / f, ec);
+  for (const char* f : {"samples.csv", "summary.json", "footprint.csv", "impacts.vtu", "exceedance.csv"}) fs::remove(dir_ / f, ec);
   for (const char* d : {"trajectories", "plots"}) fs::remove_all(dir_ / d, ec);
   // The checkpoint first: a kill between the two leaves a checkpoint and no samples.csv (or
   // an old one that --resume checks), never a new samples.csv that --resume must refuse.

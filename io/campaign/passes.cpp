@@ -119,7 +119,7 @@ class MainPass {
       const std::span<const SampleResult> rows(run_.res.samples.data() + w, static_cast<std::size_t>(e - w));
       if (run_.folder) run_.folder->append(rows);
       if (plan.rule.on)
-        for (const SampleResult& r : rows) run_.stop_hits += r.hits.at(plan.rule.target);
+        for (const SampleResult& r : rows) run_.stop_hits += plan.rule.counts(r);
       run_.written = e;
       if (plan.rule.met(run_.stop_hits, e) && e < run_.limit.load()) stopAt(e);
       if (run_.folder) run_.folder->checkpoint(e, run_.res.stopped_early);

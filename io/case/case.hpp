@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "io/case/criteria.hpp"
 #include "kernel/types.hpp"
 
 namespace icetraj::io {
@@ -139,6 +140,9 @@ struct TargetSpec {
   double diameter = 0;         // m (circle)
   std::array<double, 2> size{0, 0};  // m (rectangle: extents along the plane's two in-plane axes)
   std::vector<Vec3> polygon;   // m (polygon: vertices on the plane)
+  /// targets[].criteria: damage criteria judged on the state where a fragment hits (names unique
+  /// within the target); empty: none (no criterion columns, entries or curves in the outputs).
+  std::vector<CriterionSpec> criteria;
   SourceLoc loc;
 };
 
@@ -166,6 +170,7 @@ struct DampingScaling {  // thesis eq 6.1: Cdamp = Cdamp0 (L / L0)^exponent
 /// narrow enough, judged on the in-order prefix of samples at chunk boundaries (deterministic).
 struct StopWhenSpec {
   std::string target;         // a targets[].name
+  std::string criterion;      // one of that target's criteria: P(hit and criterion) is judged; empty: P(hit)
   double ci_halfwidth = 0;    // stop when (hi - lo) / 2 < this (a probability, in (0, 0.5])
   std::int64_t min_samples = 0;  // never stop before this many samples
   SourceLoc loc;

@@ -221,8 +221,8 @@ class MapView {
   }
 
   /// Rejects keys not in `keys`.
-  void allowOnly(Keys keys) const {
-    const std::vector<std::string_view> valid(keys);
+  void allowOnly(Keys keys) const { allowOnly(std::vector<std::string_view>(keys)); }
+  void allowOnly(const std::vector<std::string_view>& valid) const {
     for (const auto& [k, v] : entries_)
       if (std::find(valid.begin(), valid.end(), k) == valid.end())
         fail(ctx_, v.path, v.key_line, "unknown key; " + suggestion(k, valid) + "valid keys: " + join(valid));
@@ -838,6 +838,56 @@ void checkOnPlane(const Ctx& ctx, const Case& c, const TargetSpec& t, const std:
              " m off the stop plane (point " + fmtVec(pl.point) + " m, normal " + fmtVec(pl.normal) + ")");
 }
 
+/// A target's name for messages and columns: no commas, quotes or line breaks (CSV columns); a
+/// criterion's name no dots either (its samples.csv column is "<target>.<criterion>").
+std::string readColumnName(const Ctx& ctx, const Val& v, const std::string& what, std::string_view banned) {
+  std::string name = readString(ctx, v, "a " + what + " name");
+  if (name.find_first_of(banned) != std::string::npos)
+    fail(ctx, v.path, v.line, "a " + what + " name may not contain commas, quotes" +
+                                  (banned.find('.') != std::string_view::npos ? ", dots" : "") + " or line breaks");
+  return name;
+}
+
+/// targets[i].criteria: [{name: NAME, <quantity>: "<op> <value> <unit>", ...}, ...] (criteria.hpp).
+std::vector<CriterionSpec> parseCriteria(const Ctx& ctx, const Val& v, const std::string& target) {
+  if (!v.node.IsSequence())
+    fail(ctx, v.path, v.line,
+         "expected a list of criteria (- {name: damaging, kinetic_energy: \">= 40 J\"}), got " + describe(v.node));
+  std::vector<CriterionSpec> out;
+  std::vector<std::string_view> keys{"name"};
+  keys.insert(keys.end(), std::begin(kCriterionQuantityNames), std::end(kCriterionQuantityNames));
+  for (std::size_t i = 0; i < v.node.size(); ++i) {
+    const Val cv = element(v, i);
+    const MapView m(ctx, cv);
+    if (const Val* p = m.find("speed_rel"))
+      fail(ctx, p->path, p->key_line,
+           "the impact speed on the airplane is \"speed\" (airplane frame); samples.csv's speed_rel is the speed "
+           "relative to the air");
+    m.allowOnly(keys);
+    CriterionSpec cs;
+    cs.line = cv.line;
+    cs.name = readColumnName(ctx, m.require("name", "a name for the criterion, e.g. damaging"), "criterion", ",\"\n\r.");
+    for (const CriterionSpec& o : out)
+      if (o.name == cs.name)
+        fail(ctx, cv.path, cv.line, "target \"" + target + "\": duplicate criterion name \"" + cs.name +
+                                        "\" (first at line " + std::to_string(o.line) + ")");
+    for (const auto& [key, qv] : m.entries()) {
+      if (key == "name") continue;
+      const CriterionQuantity q = *criterionQuantityNamed(key);
+      try {
+        cs.conditions.push_back(parseCriterionCondition(q, scalar(ctx, qv, "a condition such as \">= 40 J\""), ctx.units));
+      } catch (const InputError& e) {
+        fail(ctx, qv.path, qv.line, e.what());
+      }
+    }
+    if (cs.conditions.empty())
+      fail(ctx, cv.path, cv.line, "criterion \"" + cs.name + "\" has no condition (give one or more of " +
+                                      join({std::begin(kCriterionQuantityNames), std::end(kCriterionQuantityNames)}) + ")");
+    out.push_back(std::move(cs));
+  }
+  return out;
+}
+
 void parseTargets(const Ctx& ctx, const Val& v, Case& c) {
   if (!v.node || v.node.IsNull()) return;
   if (!v.node.IsSequence())
@@ -847,13 +897,11 @@ void parseTargets(const Ctx& ctx, const Val& v, Case& c) {
   for (std::size_t i = 0; i < v.node.size(); ++i) {
     const Val tv = element(v, i);
     const MapView m(ctx, tv);
-    m.allowOnly({"name", "circle", "rectangle", "polygon"});
+    m.allowOnly({"name", "circle", "rectangle", "polygon", "criteria"});
     TargetSpec t;
     t.loc = sourceOf(ctx, tv.path, tv.line);
     if (const Val* p = m.find("name")) {
-      t.name = readString(ctx, *p, "a target name");
-      if (t.name.find_first_of(",\"\n\r") != std::string::npos)
-        fail(ctx, p->path, p->line, "a target name may not contain commas, quotes or line breaks");
+      t.name = readColumnName(ctx, *p, "target", ",\"\n\r");
     } else {
       t.name = "target" + std::to_string(i);
     }
@@ -895,6 +943,7 @@ void parseTargets(const Ctx& ctx, const Val& v, Case& c) {
         checkOnPlane(ctx, c, t, tv.path, t.polygon.back(), "point " + std::to_string(j));
       }
     }
+    if (const Val* p = m.find("criteria")) t.criteria = parseCriteria(ctx, *p, t.name);
     c.targets.push_back(std::move(t));
   }
 }
@@ -1097,6 +1146,19 @@ void parseVary(const Ctx& ctx, const Val& v, const Case& c, MonteCarloSpec& mc) 
   }
 }
 
+/// monte_carlo.stop_when.criterion: one of the stop target's criteria (by name).
+std::string readStopCriterion(const Ctx& ctx, const Val& v, const Case& c, const std::string& target) {
+  const std::string name = readString(ctx, v, "a criterion name");
+  const auto t = std::find_if(c.targets.begin(), c.targets.end(), [&](const TargetSpec& x) { return x.name == target; });
+  std::vector<std::string_view> names;
+  for (const CriterionSpec& cs : t->criteria) names.push_back(cs.name);
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    fail(ctx, v.path, v.line,
+         "target \"" + target + "\" has no criterion named \"" + name + "\"" +
+             (names.empty() ? std::string(" (it has no criteria)") : " (its criteria: " + join(names) + ")"));
+  return name;
+}
+
 void parseMonteCarlo(const Ctx& ctx, const Val& v, Case& c) {
   const MapView m(ctx, v);
   m.allowOnly({"samples", "seed", "sampling", "vary", "damping_scaling", "stop_when"});
@@ -1124,7 +1186,7 @@ void parseMonteCarlo(const Ctx& ctx, const Val& v, Case& c) {
   if (const Val* p = m.find("stop_when")) {
     // Adaptive stopping (the targets are parsed before monte_carlo, so the name can be checked).
     const MapView d(ctx, *p);
-    d.allowOnly({"target", "ci_halfwidth", "min_samples"});
+    d.allowOnly({"target", "criterion", "ci_halfwidth", "min_samples"});
     StopWhenSpec sw;
     sw.loc = SourceLoc{ctx.file, p->key_line, 0};
     const Val& tv = d.require("target", "the name of one of targets");
@@ -1135,6 +1197,7 @@ void parseMonteCarlo(const Ctx& ctx, const Val& v, Case& c) {
       fail(ctx, tv.path, tv.line,
            "no target is named \"" + sw.target + "\"" +
                (names.empty() ? std::string(" (the case has no targets)") : " (targets: " + join(names) + ")"));
+    if (const Val* q = d.find("criterion")) sw.criterion = readStopCriterion(ctx, *q, c, sw.target);
     const Val& hv = d.require("ci_halfwidth", "half-width of the 95% interval of the hit probability, e.g. 0.005");
     sw.ci_halfwidth = readQuantity(ctx, hv, kNone);
     if (!(sw.ci_halfwidth > 0 && sw.ci_halfwidth <= 0.5))

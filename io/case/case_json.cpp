@@ -176,6 +176,18 @@ Json stopJson(const StopSpec& s) {
   return j;
 }
 
+/// [{"name": ..., "<quantity>": "<op> <value> <SI unit>", ...}, ...], as targets[].criteria reads.
+Json criteriaJson(const std::vector<CriterionSpec>& criteria) {
+  Json a = Json::array();
+  for (const CriterionSpec& cs : criteria) {
+    Json j = Json::object();
+    j["name"] = cs.name;
+    for (const CriterionCondition& cond : cs.conditions) j[std::string(toString(cond.quantity))] = toString(cond);
+    a.push_back(std::move(j));
+  }
+  return a;
+}
+
 /// {"name": ..., "<shape>": {its sizes}}, as a targets entry of the case file reads.
 Json targetJson(const TargetSpec& t) {
   Json region = Json::object();
@@ -196,6 +208,7 @@ Json targetJson(const TargetSpec& t) {
   Json j = Json::object();
   j["name"] = t.name;
   j[std::string(toString(t.shape))] = std::move(region);
+  if (!t.criteria.empty()) j["criteria"] = criteriaJson(t.criteria);  // (absent without: echoes unchanged)
   return j;
 }
 
@@ -231,6 +244,7 @@ Json monteCarloJson(const std::optional<MonteCarloSpec>& monte_carlo) {
   j["stop_when"] = nullptr;
   if (mc.stop_when) {
     j["stop_when"]["target"] = mc.stop_when->target;
+    if (!mc.stop_when->criterion.empty()) j["stop_when"]["criterion"] = mc.stop_when->criterion;
     j["stop_when"]["ci_halfwidth"] = jsonNumber(mc.stop_when->ci_halfwidth);
     j["stop_when"]["min_samples"] = mc.stop_when->min_samples;
   }

@@ -326,6 +326,7 @@ std::string dimensionName(Dimension d) {
       {kDamping, "a rotational damping (torque x time, e.g. N m s)"},
       {kAngularVelocity, "an angular velocity"},
       {kForce * kLength, "an energy or torque"},
+      {kMomentum, "a momentum"},
       {kForce * kLength / kTime, "a power"},
       {kTime.pow(-1), "a frequency (1/time)"},
       {kAngle.pow(2), "a solid angle"},

@@ -56,6 +56,8 @@ inline constexpr Dimension kPressure = kForce / kArea;
 inline constexpr Dimension kInertia = kMass * kArea;            // kg m^2
 inline constexpr Dimension kDamping = kInertia / kTime;         // N m s = kg m^2 / s
 inline constexpr Dimension kAngularVelocity = kAngle / kTime;   // rad/s
+inline constexpr Dimension kEnergy = kForce * kLength;           // J (damage criteria)
+inline constexpr Dimension kMomentum = kMass * kVelocity;        // kg m/s (damage criteria)
 }  // namespace dims
 
 /// A unit expression resolved to SI: si = factor * value + offset.

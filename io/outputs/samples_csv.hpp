@@ -18,8 +18,9 @@ namespace icetraj::io {
 /**
  * samples.csv, written in sample order in chunks during a run so that an interrupted run keeps
  * every sample it finished. Columns: `sample`, each varied key by its key path, then
- * `status,t,x,y,z,u,v,w,speed_rel,kinetic_energy,mass`, one 0/1 column per target name, then
- * `reason` (the failure reason; empty unless status is failed).
+ * `status,t,x,y,z,u,v,w,speed_rel,kinetic_energy,mass`, one 0/1 column per target name, one 0/1
+ * column per (target, criterion) pair named `<target>.<criterion>` (hit and criterion; only when
+ * some target has criteria), then `reason` (the failure reason; empty unless status is failed).
  *
  * @warning Mode::Truncate starts a new file. Mode::Resume keeps the rows already there (after
  *   checking the header, and cutting off a last row that an interruption left incomplete) and
@@ -29,8 +30,11 @@ class SamplesCsvWriter {
  public:
   enum class Mode { Truncate, Resume };
 
+  /// @param criterion_columns the (target, criterion) columns (criterionColumnNames), in the
+  ///   order of SampleResult::criteria.
   SamplesCsvWriter(const std::filesystem::path& path, std::vector<std::string> varied_keys,
-                   std::vector<std::string> target_names, Mode mode = Mode::Truncate);
+                   std::vector<std::string> target_names, Mode mode = Mode::Truncate,
+                   std::vector<std::string> criterion_columns = {});
   /// output.dir/samples.csv for a case: its monte_carlo.vary keys and target names.
   explicit SamplesCsvWriter(const Case& c, Mode mode = Mode::Truncate);
   ~SamplesCsvWriter();
@@ -69,11 +73,12 @@ class SamplesCsvWriter {
   const std::filesystem::path& path() const { return path_; }
   /// The header line's column names.
   static std::vector<std::string> columns(const std::vector<std::string>& varied_keys,
-                                          const std::vector<std::string>& target_names);
+                                          const std::vector<std::string>& target_names,
+                                          const std::vector<std::string>& criterion_columns = {});
 
  private:
   std::filesystem::path path_;
-  std::vector<std::string> varied_keys_, target_names_;
+  std::vector<std::string> varied_keys_, target_names_, criterion_columns_;
   int fd_ = -1;  // opened for appending; no user-space buffer: what write() returned is in the file
   std::int64_t rows_ = 0, bytes_ = 0;
   std::uint64_t digest_ = fnv1a({});
@@ -85,15 +90,17 @@ class SamplesCsvWriter {
 };
 
 /// The header line of samples.csv (no newline).
-std::string samplesCsvHeader(const std::vector<std::string>& varied_keys, const std::vector<std::string>& target_names);
+std::string samplesCsvHeader(const std::vector<std::string>& varied_keys, const std::vector<std::string>& target_names,
+                             const std::vector<std::string>& criterion_columns = {});
 /// One row of samples.csv (no newline).
 std::string samplesCsvRow(const SampleResult& r);
 
 /**
- * Reads the complete rows of a samples.csv (for --resume); a last line without its newline is
- * ignored. Throws icetraj::Error when the header differs from the one these keys and targets give.
+ * Reads the complete rows of a samples.csv (for --resume), criterion flags included; a last line
+ * without its newline is ignored. Throws icetraj::Error when the header differs from the one these keys and targets give.
  */
 std::vector<SampleResult> readSamplesCsv(const std::filesystem::path& path, const std::vector<std::string>& varied_keys,
-                                         const std::vector<std::string>& target_names);
+                                         const std::vector<std::string>& target_names,
+                                         const std::vector<std::string>& criterion_columns = {});
 
 }  // namespace icetraj::io

@@ -74,6 +74,30 @@ void addTargetGeometry(Json& t, const TargetSpec& spec, const std::optional<Plan
   t["extent_e1"] = Json::array({jsonNumber(lo), jsonNumber(hi)});
 }
 
+/// targets[i].criteria's tallies: per criterion P(hit and criterion) and P(criterion | hit),
+/// each with its Wilson 95% interval, and the counts.
+Json criteriaOf(const TargetSpec& spec, const CampaignTally& tally) {
+  Json a = Json::array();
+  for (const CriterionTally& ct : tally.criteria()) {
+    if (ct.target != spec.name) continue;
+    Json conditions = Json::object();
+    for (const CriterionSpec& cs : spec.criteria)
+      if (cs.name == ct.criterion)
+        for (const CriterionCondition& cond : cs.conditions) conditions[std::string(toString(cond.quantity))] = toString(cond);
+    const Interval ci = ct.ci95(), cc = ct.conditionalCi95();
+    a.push_back({{"name", ct.criterion},
+                 {"conditions", std::move(conditions)},
+                 {"count", ct.count},
+                 {"hits", ct.hits},
+                 {"samples", ct.n},
+                 {"probability", jsonNumber(ct.probability())},
+                 {"ci95", Json::array({jsonNumber(ci.lo), jsonNumber(ci.hi)})},
+                 {"conditional_probability", jsonNumber(ct.conditional())},
+                 {"conditional_ci95", Json::array({jsonNumber(cc.lo), jsonNumber(cc.hi)})}});
+  }
+  return a;
+}
+
 Json targetsOf(const Case& c, const CampaignTally& tally, const std::optional<PlaneFrame>& frame) {
   Json targets = Json::array();
   for (std::size_t i = 0; i < tally.targets().size(); ++i) {
@@ -88,6 +112,7 @@ Json targetsOf(const Case& c, const CampaignTally& tally, const std::optional<Pl
               {"mean_speed_rel_mps", jsonNumber(tt.meanSpeedRel())},
               {"max_speed_rel_mps", jsonNumber(tt.maxSpeedRel())}};
     if (i < c.targets.size()) addTargetGeometry(t, c.targets[i], frame);
+    if (i < c.targets.size() && !c.targets[i].criteria.empty()) t["criteria"] = criteriaOf(c.targets[i], tally);
     targets.push_back(std::move(t));
   }
   return targets;
@@ -132,12 +157,19 @@ Json stopWhenOf(const Case& c, const CampaignTally& tally, const RunInfo& run) {
     const Interval ci = it->ci95();
     achieved = 0.5 * (ci.hi - ci.lo);
   }
-  return {{"target", sw.target},
+  for (const CriterionTally& ct : tally.criteria())
+    if (!sw.criterion.empty() && ct.target == sw.target && ct.criterion == sw.criterion) {
+      const Interval ci = ct.ci95();
+      achieved = 0.5 * (ci.hi - ci.lo);
+    }
+  Json j = {{"target", sw.target},
           {"ci_halfwidth", jsonNumber(sw.ci_halfwidth)},
           {"min_samples", sw.min_samples},
           {"checked_every", run.checked_every},
           {"achieved_ci_halfwidth", jsonNumber(achieved)},
           {"samples_at_stop", run.stopped_early ? Json(tally.samples()) : Json(nullptr)}};
+  if (!sw.criterion.empty()) j["criterion"] = sw.criterion;  // (absent without: summaries unchanged)
+  return j;
 }
 
 }  // namespace

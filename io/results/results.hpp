@@ -23,6 +23,9 @@ struct SampleResult {
   double kinetic_energy = 0;        // J: translational 1/2 m |v|^2 (airplane frame)
   double mass = 0;                  // kg
   std::vector<std::uint8_t> hits;   // one 0/1 per target, in case order
+  /// One 0/1 per (target, criterion) pair (criterionColumns, io/results/criteria_eval.hpp): the
+  /// target hit and the criterion holds; empty when no target has criteria.
+  std::vector<std::uint8_t> criteria;
   std::string reason;               // failed: why (empty otherwise)
 };
 

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <utility>
 
+#include "io/results/criteria_eval.hpp"
 #include "kernel/error.hpp"
 #include "kernel/vec3.hpp"
 
@@ -275,6 +276,31 @@ CampaignTally::CampaignTally(const std::vector<TargetSpec>& targets, std::option
     tt.name = t.name;
     targets_.push_back(std::move(tt));
   }
+  for (const CriterionColumn& col : criterionColumns(targets)) {
+    CriterionTally ct;
+    ct.target = targets[col.target].name;
+    ct.criterion = targets[col.target].criteria[col.criterion].name;
+    criteria_.push_back(std::move(ct));
+    criterion_target_.push_back(col.target);
+  }
+  if (!criteria_.empty()) criterion_targets_ = targets;
+}
+
+double CriterionTally::conditional() const {
+  return hits > 0 ? double(count) / double(hits) : std::numeric_limits<double>::quiet_NaN();
+}
+
+void CampaignTally::addCriteria(const SampleResult& r) {
+  if (criteria_.empty()) return;
+  // Rows carry their flags (samples.csv's columns); a hand-made result without them is judged here.
+  const std::vector<std::uint8_t> flags = r.criteria.empty() ? criterionFlags(criterion_targets_, r) : r.criteria;
+  ICETRAJ_CHECK(flags.size() == criteria_.size(), "CampaignTally::add: the sample has " + std::to_string(flags.size()) +
+                                                      " criterion flags, the case " + std::to_string(criteria_.size()));
+  for (std::size_t k = 0; k < criteria_.size(); ++k) {
+    ++criteria_[k].n;
+    criteria_[k].hits += !r.hits.empty() && r.hits[criterion_target_[k]] != 0 ? 1 : 0;
+    criteria_[k].count += flags[k] != 0 ? 1 : 0;
+  }
 }
 
 void CampaignTally::add(const SampleResult& r) {
@@ -289,6 +315,7 @@ void CampaignTally::add(const SampleResult& r) {
     const bool hit = !r.hits.empty() && r.hits[i] != 0;
     targets_[i].add(hit, r.kinetic_energy, r.speed_rel);
   }
+  addCriteria(r);
   if (r.status == kernel::Status::Failed) ++failed_reasons_[r.reason.empty() ? "unspecified" : r.reason];
   if (footprint_) {
     if (r.status == kernel::Status::Crossed) {
@@ -305,6 +332,12 @@ void CampaignTally::merge(const CampaignTally& o) {
   samples_ += o.samples_;
   for (std::size_t i = 0; i < counts_.size(); ++i) counts_[i] += o.counts_[i];
   for (std::size_t i = 0; i < targets_.size(); ++i) targets_[i].merge(o.targets_[i]);
+  ICETRAJ_CHECK(o.criteria_.size() == criteria_.size(), "CampaignTally::merge: different criteria");
+  for (std::size_t k = 0; k < criteria_.size(); ++k) {
+    criteria_[k].n += o.criteria_[k].n;
+    criteria_[k].hits += o.criteria_[k].hits;
+    criteria_[k].count += o.criteria_[k].count;
+  }
   for (const auto& [k, n] : o.failed_reasons_) failed_reasons_[k] += n;
   if (footprint_) footprint_->merge(*o.footprint_);
 }

@@ -139,6 +139,21 @@ struct TargetTally {
   double maxSpeedRel() const;
 };
 
+/// The tally of one (target, criterion) pair (targets[].criteria) over a campaign.
+struct CriterionTally {
+  std::string target, criterion;
+  std::int64_t n = 0;      // samples tallied (all of them)
+  std::int64_t hits = 0;   // of the target
+  std::int64_t count = 0;  // hit and criterion
+  /// P(hit and criterion) = count / n (0 when n is 0), and its Wilson 95% interval.
+  double probability() const { return n > 0 ? double(count) / double(n) : 0.0; }
+  Interval ci95() const { return wilson95(count, n); }
+  /// P(criterion | hit) = count / hits (NaN without hits), and its Wilson 95% interval ([0, 1]
+  /// without hits).
+  double conditional() const;
+  Interval conditionalCi95() const { return wilson95(count, hits); }
+};
+
 /**
  * Everything summary.json and footprint.csv report, accumulated one SampleResult at a time.
  * Add samples in sample order (or merge chunks in a fixed order) for bit-identical sums.
@@ -150,8 +165,9 @@ class CampaignTally {
   /// @param footprint the crossing histogram to fill (absent: none).
   CampaignTally(const std::vector<TargetSpec>& targets, std::optional<Footprint> footprint = std::nullopt);
 
-  /// Tallies one sample: status count, target hits (r.hits, one per target), the footprint
-  /// (crossed samples at r.position), and failed reasons.
+  /// Tallies one sample: status count, target hits (r.hits, one per target), criteria
+  /// (r.criteria, one per pair; absent counts as not met), the footprint (crossed samples at
+  /// r.position), and failed reasons.
   void add(const SampleResult& r);
   void merge(const CampaignTally& other);
 
@@ -159,6 +175,8 @@ class CampaignTally {
   std::int64_t count(kernel::Status s) const { return counts_[static_cast<std::size_t>(s)]; }
   const std::array<std::int64_t, kStatusCount>& counts() const { return counts_; }
   const std::vector<TargetTally>& targets() const { return targets_; }
+  /// Per (target, criterion) pair, in criterionColumns order (empty without criteria).
+  const std::vector<CriterionTally>& criteria() const { return criteria_; }
   /// Failed samples by reason ("unspecified" for an empty reason).
   const std::map<std::string, std::int64_t>& failedReasons() const { return failed_reasons_; }
   const std::optional<Footprint>& footprint() const { return footprint_; }
@@ -167,6 +185,10 @@ class CampaignTally {
   std::int64_t samples_ = 0;
   std::array<std::int64_t, kStatusCount> counts_{};
   std::vector<TargetTally> targets_;
+  std::vector<CriterionTally> criteria_;
+  std::vector<TargetSpec> criterion_targets_;  // the targets, when some have criteria
+  std::vector<std::size_t> criterion_target_;  // per pair: its target's index
+  void addCriteria(const SampleResult& r);
   std::map<std::string, std::int64_t> failed_reasons_;
   std::optional<Footprint> footprint_;
 };

@@ -463,6 +463,25 @@ case("angle_not_a_number", "A release angle that is not a number.", ["release.or
 case("temperature_wrong_dimension", "An atmosphere temperature given in Pa.", ["atmosphere.temperature", "temperature_wrong_dimension.yaml:"],
      PLATE.replace("temperature: -9 degC", "temperature: 101325 Pa"))
 
+# Damage criteria (targets[].criteria, issue 18); the criterion is line 31 of the body.
+CRITERIA = PLATE.replace("output:\n", "targets:\n  - name: engine_inlet\n    circle: {center: [15 ft, 3.5 ft, 0], diameter: 2.5 ft}\n"
+                         "    criteria:\n      - {name: damaging, %s}\noutput:\n")
+case("criterion_wrong_dimension", "A criterion whose kinetic energy is given in grams.",
+     ["targets[0].criteria[0].kinetic_energy", "expected an energy", "\"100 g\" (a mass)", "criterion_wrong_dimension.yaml:36"],
+     CRITERIA % 'kinetic_energy: ">= 100 g"')
+case("criterion_unknown_quantity", "A criterion on a quantity icetraj does not know.",
+     ["targets[0].criteria[0].energy", "unknown key", "kinetic_energy, mass, momentum, speed", "criterion_unknown_quantity.yaml:36"],
+     CRITERIA % 'energy: ">= 40 J"')
+case("criterion_bad_operator", "A criterion with an operator that is not one of >=, >, <=, <.",
+     ["targets[0].criteria[0].mass", "op one of >=, >, <=, <", "criterion_bad_operator.yaml:35"],
+     CRITERIA % 'mass: "=> 100 g"')
+case("criterion_no_condition", "A criterion with a name and no condition.",
+     ["targets[0].criteria[0]", "has no condition", "criterion_no_condition.yaml:35"],
+     CRITERIA.replace("{name: damaging, %s}", "{name: damaging}"))
+case("stop_when_unknown_criterion", "monte_carlo.stop_when names a criterion the target does not have.",
+     ["monte_carlo.stop_when.criterion", "no criterion named \"harmful\"", "its criteria: damaging", "stop_when_unknown_criterion.yaml:"],
+     (CRITERIA % 'mass: ">= 100 g"') + "monte_carlo:\n  samples: 100\n  stop_when: {target: engine_inlet, criterion: harmful, ci_halfwidth: 0.01}\n")
+
 case("mesh_release_outside", "The release point lies outside the mesh (the box [0, 1]^3 with a pyramid on top).",
      ["release.position", "outside the flowfield mesh", "box.vtk", "mesh_release_outside.yaml"],
      MESHCASE.replace("position: [0.2 m, 0.5 m, 0.5 m]", "position: [-3 m, 0.5 m, 0.5 m]"))

@@ -85,6 +85,7 @@ std::string slurp(const fs::path& p) {
   if (!(a.kinetic_energy == b.kinetic_energy)) return fail("kinetic_energy");
   if (!(a.mass == b.mass)) return fail("mass");
   if (a.hits != b.hits) return fail("hits");
+  if (a.criteria != b.criteria) return fail("criteria");
   if (a.reason != b.reason) return fail("reason");
   return ::testing::AssertionSuccess();
 }
@@ -1448,6 +1449,197 @@ monte_carlo: {samples: 1, seed: 1}
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("inside a wall"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("cube.stl"), std::string::npos) << e.what();
+  }
+}
+
+
+// ---- damage criteria (targets[].criteria) ---------------------------------------------------
+
+namespace {
+// Vacuum drop onto a strip (stripMc) with the plate size and the speed varied, so that mass and
+// kinetic energy vary from hit to hit, and three criteria on the strip.
+std::string criteriaMc(int samples, const std::string& stop_when = "") {
+  std::string text = stripMc(samples, "random", stop_when, 3);
+  const std::string strip = "    circle: {center: [10, 0.3, 0], diameter: 0.6}\n";
+  text.replace(text.find(strip), strip.size(), strip + R"yaml(    criteria:
+      - {name: heavy, mass: ">= 150 g"}
+      - {name: damaging, kinetic_energy: ">= 30 J", mass: "> 0.12 kg"}
+      - {name: slow, speed: "< 20 m/s", momentum: ">= 1.5 kg m/s"}
+)yaml");
+  const std::string vary = "    release.velocity[0]: {uniform: [19, 21]}\n";
+  text.replace(text.find(vary), vary.size(),
+               "    release.velocity[0]: {uniform: [14, 26]}\n    fragment.length: {uniform: [0.08, 0.16]}\n");
+  return text;
+}
+
+/// samples.csv as columns of text by name, and the column names in order.
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t col(const std::string& name) const {
+    const auto it = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(it, header.end()) << name;
+    return static_cast<std::size_t>(it - header.begin());
+  }
+};
+
+CsvTable readTable(const fs::path& p) {
+  CsvTable t;
+  std::ifstream in(p);
+  std::string line;
+  bool first = true;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    for (std::size_t a = 0, b; a <= line.size(); a = b + 1) {
+      b = std::min(line.find(',', a), line.size());
+      f.push_back(line.substr(a, b - a));
+    }
+    if (first) t.header = f;
+    else t.rows.push_back(f);
+    first = false;
+  }
+  return t;
+}
+}  // namespace
+
+TEST(CampaignCriteria, TalliesMatchADirectCountOverSamplesCsv) {
+  const fs::path d = freshDir("criteria_tally");
+  const int n = 4000;
+  runCampaign(parseCase(criteriaMc(n), "t.yaml"), writing(d, 2, 256));
+  const CsvTable t = readTable(d / "samples.csv");
+  ASSERT_EQ(t.rows.size(), std::size_t(n));
+  // The criterion columns come right after the target columns.
+  const std::size_t high = t.col("high");
+  EXPECT_EQ(t.header[high + 1], "strip.heavy");
+  EXPECT_EQ(t.header[high + 2], "strip.damaging");
+  EXPECT_EQ(t.header[high + 3], "strip.slow");
+  EXPECT_EQ(t.header[high + 4], "reason");
+  const Json summary = Json::parse(slurp(d / "summary.json"));
+  const Json& crit = summary["targets"][0]["criteria"];
+  ASSERT_EQ(crit.size(), 3u) << summary["targets"][0];
+  EXPECT_FALSE(summary["targets"][1].contains("criteria"));
+  // Each criterion judged again from the row's own columns, counted directly.
+  auto num = [&](const std::vector<std::string>& r, const char* c) { return std::stod(r[t.col(c)]); };
+  std::int64_t hits = 0, counts[3] = {0, 0, 0};
+  for (const auto& r : t.rows) {
+    const bool hit = r[t.col("strip")] == "1";
+    const double m = num(r, "mass"), ke = num(r, "kinetic_energy");
+    const double speed = std::sqrt(num(r, "u") * num(r, "u") + num(r, "v") * num(r, "v") + num(r, "w") * num(r, "w"));
+    const bool expect[3] = {hit && m >= 0.15, hit && ke >= 30 && m > 0.12, hit && speed < 20 && m * speed >= 1.5};
+    const char* names[3] = {"strip.heavy", "strip.damaging", "strip.slow"};
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(r[t.col(names[k])], expect[k] ? "1" : "0") << names[k] << " row " << r[0];
+      counts[k] += expect[k];
+    }
+    hits += hit;
+  }
+  for (int k = 0; k < 3; ++k) {
+    SCOPED_TRACE(crit[k]["name"].get<std::string>());
+    EXPECT_EQ(crit[k]["count"], counts[k]);
+    EXPECT_EQ(crit[k]["hits"], hits);
+    EXPECT_EQ(crit[k]["samples"], n);
+    EXPECT_GT(counts[k], 20);  // each criterion splits the hits
+    EXPECT_LT(counts[k], hits);
+    EXPECT_DOUBLE_EQ(crit[k]["probability"].get<double>(), double(counts[k]) / n);
+    const Interval ci = wilson95(counts[k], n), cc = wilson95(counts[k], hits);
+    EXPECT_EQ(crit[k]["ci95"][0].get<double>(), ci.lo);
+    EXPECT_EQ(crit[k]["ci95"][1].get<double>(), ci.hi);
+    EXPECT_DOUBLE_EQ(crit[k]["conditional_probability"].get<double>(), double(counts[k]) / double(hits));
+    EXPECT_EQ(crit[k]["conditional_ci95"][0].get<double>(), cc.lo);
+  }
+  EXPECT_EQ(crit[1]["conditions"]["kinetic_energy"], ">= 30 J");
+  EXPECT_EQ(crit[1]["conditions"]["mass"], "> 0.12 kg");
+  // exceedance.csv against a direct count over the rows; P(X > x | hit) P(hit) = P(X > x and hit).
+  const CsvTable e = readTable(d / "exceedance.csv");
+  ASSERT_GT(e.rows.size(), 100u);
+  std::map<std::string, std::int64_t> last;
+  for (const auto& r : e.rows) {
+    ASSERT_EQ(r[0], "strip");
+    const std::string& q = r[1];
+    const double x = std::stod(r[2]);
+    std::int64_t direct = 0;
+    for (const auto& s : t.rows) direct += s[t.col("strip")] == "1" && num(s, q.c_str()) > x;
+    ASSERT_EQ(std::stoll(r[3]), direct) << q << " x " << x;
+    if (last.count(q)) {
+      EXPECT_LT(direct, last[q]) << "not decreasing";
+    }
+    last[q] = direct;
+    EXPECT_DOUBLE_EQ(std::stod(r[4]), double(direct) / n);
+    EXPECT_NEAR(std::stod(r[5]) * double(hits) / n, std::stod(r[4]), 1e-15);
+  }
+  EXPECT_EQ(last["kinetic_energy"], 0);
+  EXPECT_EQ(last["mass"], 0);
+}
+
+TEST(CampaignCriteria, SameOutputsWhateverThreadsAndBatchSize) {
+  const Case c = parseCase(criteriaMc(3000), "t.yaml");
+  const fs::path a = freshDir("criteria_threads_a"), b = freshDir("criteria_threads_b");
+  runCampaign(c, writing(a, 1, 64));
+  runCampaign(c, writing(b, 2, 1000));
+  ASSERT_TRUE(fs::exists(a / "exceedance.csv"));
+  const auto oa = outputsOf(a), ob = outputsOf(b);
+  for (const char* f : {"samples.csv", "exceedance.csv", "footprint.csv"}) EXPECT_TRUE(oa.at(f) == ob.at(f)) << f;
+  // summary.json differs only in the thread count (and the lines outputsOf drops).
+  Json sa = Json::parse(oa.at("summary.json")), sb = Json::parse(ob.at("summary.json"));
+  sa.erase("threads");
+  sb.erase("threads");
+  EXPECT_EQ(sa, sb);
+}
+
+TEST(CampaignCriteria, StopWhenOnACriterionJudgesItsOwnInterval) {
+  const int n = 20000;
+  const std::int64_t chunk = chunkSize(n);
+  const CampaignResult full = runCampaign(parseCase(criteriaMc(n), "t.yaml"), memoryOnly(2, 256));
+  ASSERT_EQ(full.samples[0].criteria.size(), 3u);
+  // The first chunk boundary where P(strip and damaging)'s half-width is below 0.006.
+  std::int64_t count = 0, expect = n;
+  for (std::int64_t i = 0; i < n; ++i) {
+    count += full.samples[static_cast<std::size_t>(i)].criteria[1];
+    if (((i + 1) % chunk == 0) && wilsonHalfWidth(count, i + 1) < 0.006) {
+      expect = i + 1;
+      break;
+    }
+  }
+  ASSERT_LT(expect, n);
+  const std::int64_t on_hits = firstStop(full, 0, 0.006, chunk);
+  EXPECT_NE(expect, on_hits) << "the criterion's rule must differ from the target's to tell them apart";
+  const Case c = parseCase(criteriaMc(n, "  stop_when: {target: strip, criterion: damaging, ci_halfwidth: 0.006}\n"), "t.yaml");
+  for (const auto& [threads, batch] : {std::pair{1, 64}, std::pair{2, 4096}}) {
+    const CampaignResult r = runCampaign(c, memoryOnly(threads, static_cast<std::size_t>(batch)));
+    EXPECT_TRUE(r.stopped_early);
+    ASSERT_EQ(static_cast<std::int64_t>(r.samples.size()), expect) << threads << " threads";
+    EXPECT_LT(r.stop_ci_halfwidth, 0.006);
+  }
+  const fs::path d = freshDir("criteria_stop_summary");
+  runCampaign(c, writing(d, 2, 256));
+  const Json sw = Json::parse(slurp(d / "summary.json"))["stop_when"];
+  EXPECT_EQ(sw["criterion"], "damaging");
+  EXPECT_EQ(sw["samples_at_stop"], expect);
+  EXPECT_LT(sw["achieved_ci_halfwidth"].get<double>(), 0.006);
+  // An unknown criterion is refused before anything runs.
+  EXPECT_THROW(parseCase(criteriaMc(n, "  stop_when: {target: strip, criterion: nothing, ci_halfwidth: 0.006}\n"), "t.yaml"),
+               InputError);
+}
+
+TEST(CampaignCriteria, ResumeWritesTheSameOutputs) {
+  for (const std::string& stop : {std::string(), std::string("  stop_when: {target: strip, criterion: heavy, ci_halfwidth: 0.008}\n")}) {
+    SCOPED_TRACE(stop);
+    const Case c = parseCase(criteriaMc(20000, stop), "t.yaml");
+    const fs::path ref = freshDir("criteria_resume_ref"), cut = freshDir("criteria_resume_cut");
+    const CampaignResult full = runCampaign(c, writing(ref, 2, 256));
+    EXPECT_EQ(full.stopped_early, !stop.empty());
+    const std::int64_t chunk = chunkSize(20000);
+    for (const std::int64_t rows : {std::int64_t{2}, chunk + 5, 3 * chunk}) {
+      runCampaign(c, writing(cut, 1, 64));
+      interrupt(cut, rows, rows);
+      fs::remove(cut / "exceedance.csv");
+      CampaignOptions o = writing(cut, 2, 512);
+      o.resume = true;
+      const CampaignResult r = runCampaign(c, o);
+      EXPECT_EQ(r.resumed_from, rows);
+      EXPECT_EQ(r.samples.size(), full.samples.size());
+      expectSameOutputs(ref, cut);
+    }
   }
 }
 

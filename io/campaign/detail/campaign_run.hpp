@@ -38,7 +38,8 @@ struct CampaignRun {
   TrajectoryBudget trajectory_budget;
   std::optional<OutputFolder> folder;  // rank 0, when it writes outputs
   std::int64_t kept = 0;               // rows an interrupted run kept (--resume)
-  // Rank 0's position in the in-order prefix: rows written, and the stop target's hits in them.
+  // Rank 0's position in the in-order prefix: rows written, and what the stop rule counts in them
+  // (the stop target's hits, or its hits that meet the stop criterion: StopRule::counts).
   std::int64_t written = 0, stop_hits = 0;
   std::atomic<std::int64_t> limit;     // samples from here on are not part of the campaign
   std::optional<ChunkShare> share;     // the samples this rank integrates

@@ -22,6 +22,13 @@ struct StopRule {
   std::size_t target = 0;  // index into the case's targets
   double halfwidth = 0;
   std::int64_t min_samples = 0;
+  /// stop_when.criterion: index into SampleResult::criteria (its (target, criterion) pair), so
+  /// that the rule counts "hit and criterion"; -1: the target's hits.
+  std::int64_t criterion = -1;
+  /// What a row adds to the count the rule judges (0 or 1).
+  std::int64_t counts(const SampleResult& r) const {
+    return criterion < 0 ? r.hits.at(target) : r.criteria.at(static_cast<std::size_t>(criterion));
+  }
   bool met(std::int64_t hits, std::int64_t n) const {
     return on && n >= min_samples && n > 0 && wilsonHalfWidth(hits, n) < halfwidth;
   }
