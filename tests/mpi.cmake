@@ -79,6 +79,29 @@ add_test(NAME mpi_stop_np2_stopped_early COMMAND ${CMAKE_COMMAND} -E cat ${_mpi_
 set_tests_properties(mpi_stop_np2_stopped_early PROPERTIES LABELS mpi FIXTURES_REQUIRED mpi_stop
                      PASS_REGULAR_EXPRESSION "\"stopped_early\": true")
 
+# Damage criteria (targets[].criteria): the criterion columns, exceedance.csv and a stop on
+# P(hit and criterion) as one process and as 2 ranks.
+# (stop_case.yaml with criteria on the strip, the plate size and a wider speed range varied, and
+# the stop on one criterion.)
+file(READ ${_mpi_out}/stop_case.yaml _criteria_case)
+string(REPLACE "adaptive stop" "damage criteria, stop on a criterion" _criteria_case "${_criteria_case}")
+string(REPLACE "    circle: {center: [10, 0.3, 0], diameter: 0.6}\n"
+               "    circle: {center: [10, 0.3, 0], diameter: 0.6}\n    criteria:\n      - {name: heavy, mass: \">= 150 g\"}\n      - {name: damaging, kinetic_energy: \">= 30 J\", mass: \"> 0.12 kg\"}\n"
+               _criteria_case "${_criteria_case}")
+string(REPLACE "stop_when: {target: strip, ci_halfwidth: 0.01}" "stop_when: {target: strip, criterion: damaging, ci_halfwidth: 0.006}"
+               _criteria_case "${_criteria_case}")
+string(REPLACE "    release.velocity[0]: {uniform: [19, 21]}\n"
+               "    release.velocity[0]: {uniform: [14, 26]}\n    fragment.length: {uniform: [0.08, 0.16]}\n"
+               _criteria_case "${_criteria_case}")
+string(REPLACE "sampling: sobol" "sampling: random" _criteria_case "${_criteria_case}")
+file(WRITE ${_mpi_out}/criteria_case.yaml "${_criteria_case}")
+icetraj_mpi_run(criteria_np1 0 ${_mpi_out}/criteria_case.yaml mpi_criteria --threads 2 --quiet --no-plots)
+icetraj_mpi_run(criteria_np2 2 ${_mpi_out}/criteria_case.yaml mpi_criteria --threads 1 --quiet --no-plots)
+icetraj_mpi_compare(criteria_np1_np2 criteria_np1 criteria_np2 mpi_criteria samples.csv exceedance.csv footprint.csv checkpoint.json)
+add_test(NAME mpi_criteria_np2_stopped_early COMMAND ${CMAKE_COMMAND} -E cat ${_mpi_out}/criteria_np2/summary.json)
+set_tests_properties(mpi_criteria_np2_stopped_early PROPERTIES LABELS mpi FIXTURES_REQUIRED mpi_criteria
+                     PASS_REGULAR_EXPRESSION "\"stopped_early\": true")
+
 # Resume under mpirun: the single-process run's folder cut back to 1000 rows (mid-chunk), its
 # summary and footprint removed, completed by 2 ranks: the outputs equal the uninterrupted run's.
 # (The checkpoint's record of the synced rows goes too, its lines to their closing brace, as an

@@ -47,6 +47,14 @@ bool criterionHolds(const CriterionSpec& c, const SampleResult& r) {
   return true;
 }
 
+const CriterionSpec* findCriterion(const std::vector<TargetSpec>& targets, std::string_view target, std::string_view name) {
+  for (const TargetSpec& t : targets)
+    if (t.name == target)
+      for (const CriterionSpec& c : t.criteria)
+        if (c.name == name) return &c;
+  return nullptr;
+}
+
 std::vector<CriterionColumn> criterionColumns(const std::vector<TargetSpec>& targets) {
   std::vector<CriterionColumn> cols;
   for (std::size_t t = 0; t < targets.size(); ++t)

@@ -5,6 +5,7 @@
 // and the exceedance curves of kinetic energy and mass. Pure functions of SampleResults.
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "io/case/case.hpp"
@@ -39,6 +40,9 @@ double conditionMargin(const CriterionCondition& c, const SampleResult& r);
  * - Throws nothing; a criterion with no condition (which the parser refuses) gives -inf.
  */
 double criterionMargin(const CriterionSpec& c, const SampleResult& r);
+
+/// The criterion named `name` of the target named `target` (nullptr when either is missing).
+const CriterionSpec* findCriterion(const std::vector<TargetSpec>& targets, std::string_view target, std::string_view name);
 
 /// Whether every condition of the criterion holds for r (the op's comparison on criterionValue;
 /// false for a non-finite value). Does not look at r.hits.

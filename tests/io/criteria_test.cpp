@@ -194,6 +194,11 @@ TEST(CriteriaEvaluation, MarginIsTheLargestNormalisedViolation) {
   EXPECT_EQ(criterionFlags({t}, r50), (std::vector<std::uint8_t>{1, 0}));
   EXPECT_EQ(criterionFlags({t}, miss), (std::vector<std::uint8_t>{0, 0}));
   EXPECT_EQ(criterionColumnNames({t}), (std::vector<std::string>{"inlet.c", "inlet.both"}));
+  const std::vector<TargetSpec> ts{t};
+  EXPECT_EQ(findCriterion(ts, "inlet", "both"), &ts[0].criteria[1]);
+  EXPECT_EQ(findCriterion(ts, "inlet", "none"), nullptr);
+  EXPECT_EQ(findCriterion(ts, "other", "both"), nullptr);
+
 }
 
 // Many results whose hits, masses and speeds follow a fixed pattern (repeated values included).
