@@ -53,7 +53,8 @@ StopRule stopRuleOf(const Case& c) {
 
 /// Every result is kept until the tallies: refuses a count that memory cannot hold.
 void checkResultsFitInMemory(const Case& c, const CampaignPlan& plan) {
-  const double per_sample = double(sizeof(SampleResult)) + 8.0 * double(plan.varied) + double(c.targets.size()) + 32.0;
+  const double per_sample = double(sizeof(SampleResult)) + 8.0 * double(plan.varied) + double(c.targets.size()) +
+                            double(criterionColumns(c.targets).size()) + 32.0;
   const double memory = physicalMemoryBytes();
   if (memory > 0 && double(plan.n) * per_sample > 0.8 * memory)
     throw InputError("monte_carlo.samples: " + std::to_string(plan.n) + " samples need about " +
