@@ -14,6 +14,7 @@
 #include "io/case/case.hpp"
 #include "io/results/results.hpp"
 #include "io/results/tally.hpp"
+#include "io/campaign/release_region_sampling.hpp"
 #include "io/campaign/sampling.hpp"
 #include "kernel/batch.hpp"
 #include "kernel/flowfield.hpp"
@@ -85,11 +86,17 @@ class CampaignSetup {
 
   /// The inputs of sample i: the case with the sample's varied values applied (into `work`,
   /// a per-thread copy of the base case), and the fragment it describes.
+  /// With release.region, the region's deviates are the design dimensions after the varied keys,
+  /// and `release` (when given) gets the sample's region columns (x0, y0, z0[, face]).
   void drawSample(std::int64_t i, const SampleDesign& design, Case& work, std::vector<double>& varied,
-                  kernel::FragmentState& state, kernel::FragmentParams& params) const;
+                  kernel::FragmentState& state, kernel::FragmentParams& params,
+                  std::vector<double>* release = nullptr) const;
   /// The same with independent deviates (sampling: random) of `seed`.
   void drawSample(std::int64_t i, std::uint64_t seed, Case& work, std::vector<double>& varied,
-                  kernel::FragmentState& state, kernel::FragmentParams& params) const;
+                  kernel::FragmentState& state, kernel::FragmentParams& params,
+                  std::vector<double>* release = nullptr) const;
+  /// release.region's point table (built once; null without a region).
+  const RegionSampler* region() const { return region_.get(); }
 
   /// The fragment a resolved case describes (mass properties, release state).
   void fragmentOf(const Case& c, kernel::FragmentState& state, kernel::FragmentParams& params) const;
@@ -103,6 +110,7 @@ class CampaignSetup {
   double rho_ = 1.225;
   struct MeshShape;
   std::shared_ptr<MeshShape> mesh_shape_;
+  std::shared_ptr<const RegionSampler> region_;  // release.region
 };
 
 /**

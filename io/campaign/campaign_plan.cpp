@@ -60,7 +60,8 @@ CampaignPlan planCampaign(const Case& c, const CampaignOptions& opt) {
   p.n = mc ? mc->samples : 1;
   if (p.n < 1) throw InputError("monte_carlo.samples must be >= 1");
   p.seed = mc ? mc->seed : 0;
-  p.varied = mc ? mc->vary.size() : 0;
+  // The release region's deviates are design dimensions after the varied keys' (campaign_setup.cpp).
+  p.varied = (mc ? mc->vary.size() : 0) + (c.release.region ? regionDimensions(*c.release.region) : 0);
   p.rule = stopRuleOf(c);
   if (opt.resume && !opt.write_outputs) throw InputError("--resume needs the outputs of the run it completes");
   checkResultsFitInMemory(c, p);

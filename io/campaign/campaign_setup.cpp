@@ -15,6 +15,7 @@
 #include "kernel/error.hpp"
 #include "kernel/mass_properties.hpp"
 #include "kernel/rotation.hpp"
+#include "mesh/mesh_flow.hpp"
 
 namespace icetraj::io {
 
@@ -61,7 +62,7 @@ kernel::MassProperties shapeProperties(const FragmentSpec& f) {
 /// sample at t = 0: refused before any work starts, unless the release position is varied (then
 /// each sample that starts outside ends as the flowfield says, and the campaign counts it).
 void checkReleasePoint(const Case& c, const kernel::FlowField& flow) {
-  if (flow.isUniform()) return;
+  if (flow.isUniform() || c.release.region) return;
   if (c.monte_carlo)
     for (const VarySpec& v : c.monte_carlo->vary)
       if (v.key.rfind("release.position", 0) == 0) return;
@@ -89,6 +90,18 @@ void checkReleasePoint(const Case& c, const kernel::FlowField& flow) {
   }
   os << " (" << where(c) << ")";
   throw InputError(os.str());
+}
+
+/// release.region's table, once per campaign: a boundary's faces from the mesh flowfield.
+std::shared_ptr<const RegionSampler> makeRegionSampler(const Case& c, const kernel::FlowField& flow) {
+  if (!c.release.region) return nullptr;
+  const ReleaseRegion& r = *c.release.region;
+  const std::string line = SourceLoc{c.loc.file, r.line, 0}.str();
+  if (r.kind != RegionKind::Boundary) return std::make_shared<const RegionSampler>(r, c.model == Model::Dof3, line);
+  const auto* mesh_flow = dynamic_cast<const mesh::MeshFlowField*>(&flow);
+  if (!mesh_flow)
+    throw InputError("release.region.boundary: a boundary region needs flowfield.type: mesh (" + line + ")");
+  return std::make_shared<const RegionSampler>(r, mesh_flow->mesh(), c.loc.file);
 }
 
 }  // namespace
@@ -126,6 +139,7 @@ CampaignSetup::CampaignSetup(const Case& c, bool load_notes) : case_(c), tables_
     }
   }
   checkReleasePoint(c, *flow_);
+  region_ = makeRegionSampler(c, *flow_);
   kernel::IntegratorConfig cfg;
   cfg.model = c.model;
   cfg.aero = c.aero.model;
@@ -225,18 +239,61 @@ void applyVaried(const Case& base, const Deviate& u, std::int64_t i, Case& work,
 
 }  // namespace
 
+namespace {
+
+/// The release keys a region's placement writes: back to the base case's values before each
+/// sample (the per-thread `work` keeps the last sample's otherwise), so that varied keys apply
+/// to the case's own values.
+void resetRelease(const Case& base, Case& work) {
+  const ReleaseSpec& b = base.release;
+  ReleaseSpec& w = work.release;
+  w.position = b.position;
+  w.velocity = b.velocity;
+  w.orientation = b.orientation;
+  w.euler = b.euler;
+  w.quaternion = b.quaternion;
+}
+
+/// Sample i's point on the region, from the design dimensions after the `first` varied keys,
+/// placed into work.release; its columns (x0, y0, z0[, face]) into `release`.
+template <class Deviate>
+void applyRegion(const RegionSampler& region, const Deviate& u, std::int64_t i, std::size_t first, Model model,
+                 Case& work, std::vector<double>* release) {
+  const double u0 = u(i, first), u1 = regionDimensions(region.region()) > 1 ? u(i, first + 1) : 0.5;
+  const RegionPoint p = region.at(u0, u1);
+  placeOnRegion(region.region(), p, model, work.release);
+  if (!release) return;
+  const Vec3& x = work.release.position;
+  release->assign({x[0], x[1], x[2]});
+  if (region.region().kind == RegionKind::Boundary) release->push_back(double(p.face));
+}
+
+template <class Deviate>
+void drawWith(const CampaignSetup& setup, const Deviate& u, std::int64_t i, Case& work, std::vector<double>& varied,
+              FragmentState& state, FragmentParams& params, std::vector<double>* release) {
+  const Case& base = setup.baseCase();
+  if (release) release->clear();  // (a draw that throws leaves no earlier sample's columns)
+  if (setup.region()) resetRelease(base, work);
+  applyVaried(base, u, i, work, varied);
+  if (setup.region()) {
+    const std::size_t first = base.monte_carlo ? base.monte_carlo->vary.size() : 0;
+    applyRegion(*setup.region(), u, i, first, base.model, work, release);
+  }
+  setup.fragmentOf(work, state, params);
+}
+
+}  // namespace
+
 void CampaignSetup::drawSample(std::int64_t i, const SampleDesign& design, Case& work, std::vector<double>& varied,
-                               FragmentState& state, FragmentParams& params) const {
-  applyVaried(case_, [&](std::int64_t k, std::size_t j) { return design.uniform(k, j); }, i, work, varied);
-  fragmentOf(work, state, params);
+                               FragmentState& state, FragmentParams& params, std::vector<double>* release) const {
+  drawWith(*this, [&](std::int64_t k, std::size_t j) { return design.uniform(k, j); }, i, work, varied, state, params,
+           release);
 }
 
 void CampaignSetup::drawSample(std::int64_t i, std::uint64_t seed, Case& work, std::vector<double>& varied,
-                               FragmentState& state, FragmentParams& params) const {
-  applyVaried(
-      case_, [&](std::int64_t k, std::size_t j) { return uniform01(seed, static_cast<std::uint64_t>(k), j); }, i, work,
-      varied);
-  fragmentOf(work, state, params);
+                               FragmentState& state, FragmentParams& params, std::vector<double>* release) const {
+  drawWith(*this, [&](std::int64_t k, std::size_t j) { return uniform01(seed, static_cast<std::uint64_t>(k), j); }, i,
+           work, varied, state, params, release);
 }
 
 }  // namespace icetraj::io

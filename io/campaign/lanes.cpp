@@ -39,12 +39,13 @@ namespace {
 /// The result of a finished lane: its event, the target hits on the stop plane, and why it
 /// failed.
 SampleResult harvest(const LaneSetup& lanes, const kernel::ParticleBatch& b, std::size_t lane, std::int64_t sample,
-                     const std::vector<double>& varied) {
+                     const std::vector<double>& varied, const std::vector<double>& release) {
   const Case& c = lanes.setup.baseCase();
   const kernel::LaneEvent& ev = b.event(lane);
   SampleResult r;
   r.sample = sample;
   r.varied = varied;
+  r.release = release;
   r.status = b.status(lane);
   r.t = ev.t;
   r.position = ev.state.position;
@@ -73,11 +74,14 @@ SampleResult harvest(const LaneSetup& lanes, const kernel::ParticleBatch& b, std
 /// A sample whose drawn inputs describe no fragment (a normal draw of a negative length, ...):
 /// failed before it starts, with the reason (without the value, so that reasons count).
 SampleResult invalidSample(const CampaignSetup& setup, std::int64_t sample, const std::vector<double>& varied,
-                           const std::string& what) {
+                           const std::vector<double>& release, const std::string& what) {
   const Case& c = setup.baseCase();
   SampleResult r;
   r.sample = sample;
   r.varied = varied;
+  r.release = release;
+  if (setup.region() && release.empty())  // failed before its point was drawn: the columns stay
+    r.release.assign(regionColumnNames(c.release.region).size(), std::numeric_limits<double>::quiet_NaN());
   r.status = Status::Failed;
   r.t = 0;
   r.position = c.release.position;
@@ -128,7 +132,7 @@ class LaneWorker {
  public:
   LaneWorker(const LaneSetup& lanes, std::size_t B, std::vector<Trajectory>& trajs, const LaneJob& job, LanePool& pool)
       : lanes_(lanes), integ_(lanes.setup.integrator()), trajs_(trajs), job_(job), pool_(pool),
-        batch_(lanes.setup.baseCase().model, B), B_(B), sample_(B, -1), record_(B, 0), varied_(B),
+        batch_(lanes.setup.baseCase().model, B), B_(B), sample_(B, -1), record_(B, 0), varied_(B), release_(B),
         work_(lanes.setup.baseCase()) {}
 
   /// Runs lanes until the pool has no sample left for this thread.
@@ -161,10 +165,10 @@ class LaneWorker {
         break;
       }
       try {
-        lanes_.setup.drawSample(i, lanes_.design, work_, varied_[active_], state_, params_);
+        lanes_.setup.drawSample(i, lanes_.design, work_, varied_[active_], state_, params_, &release_[active_]);
         batch_.set(active_, state_, params_, 0.0);
       } catch (const Error& e) {
-        job_.finished(i, invalidSample(lanes_.setup, i, varied_[active_], e.what()));
+        job_.finished(i, invalidSample(lanes_.setup, i, varied_[active_], release_[active_], e.what()));
         any_finished_ = true;
         continue;
       }
@@ -188,7 +192,7 @@ class LaneWorker {
                                 : pointOf(integ_, batch_, l, batch_.time()[l], batch_.get(l)));
       }
       if (finished) {
-        job_.finished(i, harvest(lanes_, batch_, l, i, varied_[l]));
+        job_.finished(i, harvest(lanes_, batch_, l, i, varied_[l], release_[l]));
         any_finished_ = true;
       }
       any_gone = any_gone || finished || i >= limit;
@@ -211,6 +215,7 @@ class LaneWorker {
         sample_[l] = sample_[active_];
         record_[l] = record_[active_];
         std::swap(varied_[l], varied_[active_]);
+        std::swap(release_[l], release_[active_]);
       }
     }
   }
@@ -231,6 +236,7 @@ class LaneWorker {
   std::vector<std::int64_t> sample_;      // lane -> sample
   std::vector<char> record_;              // lane -> its trajectory is kept
   std::vector<std::vector<double>> varied_;  // lane -> its sample's varied values
+  std::vector<std::vector<double>> release_;  // lane -> its sample's release.region columns
   Case work_;                             // the case with a sample's values applied
   FragmentState state_;
   FragmentParams params_;

@@ -238,6 +238,8 @@ void putRow(ByteWriter& w, const SampleResult& r) {
     w.put(x);
   w.put(static_cast<std::uint32_t>(r.hits.size()));
   for (auto h : r.hits) w.put(h);
+  w.put(static_cast<std::uint32_t>(r.release.size()));
+  for (double x : r.release) w.put(x);
   w.put(static_cast<std::uint32_t>(r.reason.size()));
   w.buf.insert(w.buf.end(), r.reason.begin(), r.reason.end());
 }
@@ -256,6 +258,8 @@ SampleResult getRow(ByteReader& r) {
   s.mass = r.get<double>();
   s.hits.resize(r.get<std::uint32_t>());
   for (auto& h : s.hits) h = r.get<std::uint8_t>();
+  s.release.resize(r.get<std::uint32_t>());
+  for (double& x : s.release) x = r.get<double>();
   s.reason.resize(r.get<std::uint32_t>());
   for (char& ch : s.reason) ch = r.get<char>();
   return s;

@@ -103,7 +103,8 @@ std::int64_t OutputFolder::keepRows(std::vector<SampleResult>& samples) {
   if (case_.monte_carlo)
     for (const auto& v : case_.monte_carlo->vary) varied_keys.push_back(v.key);
   for (const auto& t : case_.targets) target_names.push_back(t.name);
-  std::vector<SampleResult> rows = readSamplesCsv(csv_path_, varied_keys, target_names);
+  std::vector<SampleResult> rows =
+      readSamplesCsv(csv_path_, varied_keys, target_names, regionColumnNames(case_.release.region));
   const auto kept = static_cast<std::int64_t>(rows.size());
   if (kept != writer_->rows() || kept > ck_.samples_requested)
     throw Error("cannot resume " + dir_.string() + ": samples.csv has " + std::to_string(writer_->rows()) +

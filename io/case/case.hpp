@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "io/case/release_region.hpp"
 #include "kernel/types.hpp"
 
 namespace icetraj::io {
@@ -110,6 +111,7 @@ struct ReleaseSpec {
   Vec3 velocity{0, 0, 0};           // m/s, airplane frame
   double angular_velocity = 0;      // rad/s: 3/4-DOF d(delta)/dt
   Vec3 body_rates{0, 0, 0};         // rad/s: 6-DOF [P, Q, R]
+  std::optional<ReleaseRegion> region;  // release.region: replaces position (io/case/release_region.hpp)
 };
 
 struct IntegrationSpec {

@@ -699,9 +699,117 @@ void parseAero(Ctx& ctx, const Val& v, Case& c) {
   if (const Val* p = m.find("drag_factor")) a.drag_factor = readQuantity(ctx, *p, kNone, Range::NonNegative);
 }
 
+/// A list of at least `min` points [x, y, z] (length, the case's unit), in the x-y plane for 3dof.
+std::vector<Vec3> readPoints(const Ctx& ctx, const Val& v, const Case& c, std::size_t min) {
+  if (!v.node.IsSequence() || v.node.size() < min)
+    fail(ctx, v.path, v.line, "expected a list of at least " + std::to_string(min) + " points [x, y, z], got " +
+                                  (v.node.IsSequence() ? std::to_string(v.node.size()) + " points" : describe(v.node)));
+  std::vector<Vec3> pts;
+  for (std::size_t i = 0; i < v.node.size(); ++i) {
+    const Val e = element(v, i);
+    pts.push_back(readVec3(ctx, e, kLength));
+    inPlaneFor3Dof(ctx, e, c, pts.back());
+  }
+  return pts;
+}
+
+/// release.region's shape: exactly one of segment, polyline, rectangle, disk, boundary.
+void parseRegionShape(const Ctx& ctx, const MapView& m, const Case& c, ReleaseRegion& r) {
+  static constexpr std::array<Choice<RegionKind>, 5> kKinds{{{"segment", RegionKind::Segment},
+                                                             {"polyline", RegionKind::Polyline},
+                                                             {"rectangle", RegionKind::Rectangle},
+                                                             {"disk", RegionKind::Disk},
+                                                             {"boundary", RegionKind::Boundary}}};
+  const Val* shape = nullptr;
+  for (const auto& k : kKinds)
+    if (const Val* p = m.find(k.name)) {
+      if (shape) fail(ctx, p->path, p->key_line, "give one region shape (" + join(namesOf(kKinds), " | ") + "), got two");
+      shape = p, r.kind = k.value;
+    }
+  if (!shape) fail(ctx, m.childPath("segment"), m.line(), "a region needs one shape: " + join(namesOf(kKinds), " | "));
+  if (r.kind == RegionKind::Segment || r.kind == RegionKind::Polyline) {
+    r.points = readPoints(ctx, *shape, c, 2);
+    if (r.kind == RegionKind::Segment && r.points.size() != 2)
+      fail(ctx, shape->path, shape->line, "a segment takes two points [A, B] (a polyline takes more)");
+  } else if (r.kind == RegionKind::Rectangle || r.kind == RegionKind::Disk) {
+    const MapView g(ctx, *shape);
+    const bool rect = r.kind == RegionKind::Rectangle;
+    g.allowOnly(rect ? Keys{"center", "u", "v"} : Keys{"center", "normal", "radius"});
+    r.center = readVec3(ctx, g.require("center"), kLength);
+    if (rect) {
+      r.u = readVec3(ctx, g.require("u", "half-edge vector"), kLength);
+      r.v = readVec3(ctx, g.require("v", "half-edge vector"), kLength);
+    } else {
+      r.normal = readVec3(ctx, g.require("normal"), kNone);
+      r.radius = readQuantity(ctx, g.require("radius"), kLength, Range::NonNegative);
+    }
+  } else {
+    if (c.flowfield.type != FlowfieldType::Mesh)
+      fail(ctx, shape->path, shape->line, "a boundary region needs flowfield.type: mesh (this case's is " +
+                                              std::string(toString(c.flowfield.type)) + ")");
+    r.boundary = readString(ctx, *shape, "a boundary name of the mesh");
+    r.boundary_line = shape->line;
+    if (const Val* b = m.find("box")) {
+      const MapView bm(ctx, *b);
+      bm.allowOnly({"min", "max"});
+      r.box = std::array<Vec3, 2>{readVec3(ctx, bm.require("min"), kLength), readVec3(ctx, bm.require("max"), kLength)};
+      r.box_line = b->line;
+    }
+  }
+}
+
+/// release.region (docs/case_files.md): a shape and the options standoff, normal, orientation,
+/// velocity_frame; checked for zero length or area and for options the shape cannot serve.
+void parseReleaseRegion(const Ctx& ctx, const Val& v, Case& c) {
+  const MapView m(ctx, v);
+  m.allowOnly({"segment", "polyline", "rectangle", "disk", "boundary", "box", "normal", "standoff", "orientation",
+               "velocity_frame"});
+  ReleaseRegion r;
+  r.line = v.key_line;
+  parseRegionShape(ctx, m, c, r);
+  const bool line_shape = r.kind == RegionKind::Segment || r.kind == RegionKind::Polyline;
+  if (const Val* p = m.find("box"); p && r.kind != RegionKind::Boundary)
+    fail(ctx, p->path, p->key_line, "applies to a boundary region only");
+  if (const Val* p = m.find("normal")) {
+    if (!line_shape) fail(ctx, p->path, p->key_line, "applies to a segment or polyline (a disk gives disk.normal)");
+    r.normal = readVec3(ctx, *p, kNone);
+  }
+  if (const std::string why = regionGeometryProblem(r); !why.empty()) fail(ctx, "", v.line, why);
+  if (r.normal) r.normal = kernel::unit(*r.normal);
+  const auto surfaceOption = [&](const char* key) {
+    const Val* p = m.find(key);
+    if (!p) return false;
+    const std::string s = scalar(ctx, *p, "surface or airplane");
+    if (s != "surface" && s != "airplane") fail(ctx, p->path, p->line, "expected surface or airplane, got " + describe(p->node));
+    return s == "surface";
+  };
+  r.orientation_surface = surfaceOption("orientation");
+  r.velocity_surface = surfaceOption("velocity_frame");
+  if (const Val* p = m.find("standoff")) r.standoff = readQuantity(ctx, *p, kLength);
+  const bool planar = c.model == Model::Dof3;
+  if ((r.standoff != 0 || r.orientation_surface || r.velocity_surface) && !regionHasNormal(r, planar))
+    fail(ctx, m.childPath("normal"), v.line,
+         "standoff, orientation: surface and velocity_frame: surface need the region's normal: give normal: [x, y, z] "
+         "for a segment or polyline outside a 3dof case");
+  const bool out_of_plane = r.kind == RegionKind::Rectangle || r.kind == RegionKind::Disk;
+  if (planar && out_of_plane && (r.standoff != 0 || r.orientation_surface || r.velocity_surface))
+    fail(ctx, v.path, v.line, "3dof moves in the x-y plane: a " + std::string(toString(r.kind)) +
+                                  "'s normal is along z, so standoff and the surface options do not apply");
+  if (planar && r.kind == RegionKind::Rectangle && (r.u[2] != 0 || r.v[2] != 0 || r.center[2] != 0))
+    fail(ctx, v.path, v.line, "3dof moves in the x-y plane: the rectangle must lie in it (z = 0)");
+  if (planar && r.kind == RegionKind::Disk) fail(ctx, v.path, v.line, "a disk region is not in the x-y plane of a 3dof case");
+  c.release.region = std::move(r);
+}
+
 void parseRelease(const Ctx& ctx, const Val& v, Case& c) {
   const MapView m(ctx, v);
-  m.allowOnly({"position", "orientation", "velocity", "angular_velocity"});
+  m.allowOnly({"position", "region", "orientation", "velocity", "angular_velocity"});
+  if (const Val* rg = m.find("region")) {
+    if (const Val* p = m.find("position"))
+      fail(ctx, rg->path, rg->key_line,
+           "give release.position or release.region, not both (position is at line " + std::to_string(p->key_line) + ")");
+    parseReleaseRegion(ctx, *rg, c);
+  }
   ReleaseSpec& r = c.release;
   const bool six = c.model == Model::Dof6;
   const std::string model(modelName(c.model));
@@ -905,6 +1013,8 @@ std::string varyProblem(const Case& c, const KeyDef& k, const ParsedPath& p) {
   const auto starts = [&](std::string_view pre) { return b.substr(0, pre.size()) == pre; };
   const bool six = c.model == Model::Dof6;
   const std::string model(modelName(c.model));
+  if (b == "release.position" && c.release.region)
+    return "the case gives release.region: each sample's release point is drawn on it";
   if (starts("fragment.") && b != "fragment.density" && b != "fragment.mass" && b != "fragment.inertia" &&
       b != "fragment.reference_area" && b != "fragment.reference_length") {
     const std::string_view key = b.substr(9);

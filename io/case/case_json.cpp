@@ -145,9 +145,38 @@ Json orientationJson(const Case& c) {
   return j;
 }
 
+/// release.region as the case gave it (SI), with its options.
+Json regionJson(const ReleaseRegion& r) {
+  Json j = Json::object();
+  const std::string kind(toString(r.kind));
+  switch (r.kind) {
+    case RegionKind::Segment:
+    case RegionKind::Polyline: {
+      Json pts = Json::array();
+      for (const Vec3& p : r.points) pts.push_back(numbers(p));
+      j[kind] = pts;
+      if (r.normal) j["normal"] = numbers(*r.normal);
+      break;
+    }
+    case RegionKind::Rectangle: j[kind] = Json{{"center", numbers(r.center)}, {"u", numbers(r.u)}, {"v", numbers(r.v)}}; break;
+    case RegionKind::Disk:
+      j[kind] = Json{{"center", numbers(r.center)}, {"normal", numbers(*r.normal)}, {"radius", jsonNumber(r.radius)}};
+      break;
+    case RegionKind::Boundary:
+      j[kind] = r.boundary;
+      if (r.box) j["box"] = Json{{"min", numbers((*r.box)[0])}, {"max", numbers((*r.box)[1])}};
+      break;
+  }
+  j["standoff"] = jsonNumber(r.standoff);
+  j["orientation"] = r.orientation_surface ? "surface" : "airplane";
+  j["velocity_frame"] = r.velocity_surface ? "surface" : "airplane";
+  return j;
+}
+
 Json releaseJson(const Case& c) {
   const ReleaseSpec& r = c.release;
   Json j = Json::object();
+  if (r.region) j["region"] = regionJson(*r.region);
   j["position"] = numbers(r.position);
   j["orientation"] = orientationJson(c);
   j["velocity"] = numbers(r.velocity);

@@ -68,7 +68,8 @@ std::vector<std::string> targetNames(const Case& c) {
 
 /// One row of samples.csv from its fields (line_no for the messages).
 SampleResult parseRow(const std::vector<std::string>& f, const fs::path& path, std::int64_t line_no,
-                      const std::vector<std::string>& varied_keys, const std::vector<std::string>& target_names) {
+                      const std::vector<std::string>& varied_keys, const std::vector<std::string>& target_names,
+                      const std::vector<std::string>& region_columns) {
   SampleResult r;
   std::size_t i = 0;
   r.sample = static_cast<std::int64_t>(parseDouble(f[i++], path, line_no, "sample"));
@@ -88,6 +89,7 @@ SampleResult parseRow(const std::vector<std::string>& f, const fs::path& path, s
                   h + "\"");
     r.hits.push_back(h == "1" ? 1 : 0);
   }
+  for (const std::string& col : region_columns) r.release.push_back(parseDouble(f[i++], path, line_no, col));
   r.reason = f[i++];
   return r;
 }
@@ -95,20 +97,23 @@ SampleResult parseRow(const std::vector<std::string>& f, const fs::path& path, s
 }  // namespace
 
 std::vector<std::string> SamplesCsvWriter::columns(const std::vector<std::string>& varied_keys,
-                                                   const std::vector<std::string>& target_names) {
+                                                   const std::vector<std::string>& target_names,
+                                                   const std::vector<std::string>& region_columns) {
   std::vector<std::string> c{"sample"};
   c.insert(c.end(), varied_keys.begin(), varied_keys.end());
   for (const char* k : {"status", "t", "x", "y", "z", "u", "v", "w", "speed_rel", "kinetic_energy", "mass"})
     c.emplace_back(k);
   c.insert(c.end(), target_names.begin(), target_names.end());
+  c.insert(c.end(), region_columns.begin(), region_columns.end());
   c.emplace_back("reason");
   return c;
 }
 
-std::string samplesCsvHeader(const std::vector<std::string>& varied_keys, const std::vector<std::string>& target_names) {
+std::string samplesCsvHeader(const std::vector<std::string>& varied_keys, const std::vector<std::string>& target_names,
+                             const std::vector<std::string>& region_columns) {
   std::string h;
   bool first = true;
-  for (const auto& c : SamplesCsvWriter::columns(varied_keys, target_names)) {
+  for (const auto& c : SamplesCsvWriter::columns(varied_keys, target_names, region_columns)) {
     if (!first) h += ',';
     first = false;
     h += csvField(c);
@@ -130,20 +135,28 @@ std::string samplesCsvRow(const SampleResult& r) {
     appendDouble(s, v);
   }
   for (auto h : r.hits) s += h ? ",1" : ",0";
+  for (double v : r.release) {
+    s += ',';
+    appendDouble(s, v);
+  }
   s += ',';
   s += csvField(oneLine(r.reason));
   return s;
 }
 
 SamplesCsvWriter::SamplesCsvWriter(const fs::path& path, std::vector<std::string> varied_keys,
-                                   std::vector<std::string> target_names, Mode mode)
-    : path_(path), varied_keys_(std::move(varied_keys)), target_names_(std::move(target_names)) {
+                                   std::vector<std::string> target_names, Mode mode,
+                                   std::vector<std::string> region_columns)
+    : path_(path),
+      varied_keys_(std::move(varied_keys)),
+      target_names_(std::move(target_names)),
+      region_columns_(std::move(region_columns)) {
   if (path_.has_parent_path()) {
     std::error_code ec;
     fs::create_directories(path_.parent_path(), ec);
     if (ec) throw WriteError(path_.string() + ": cannot create its folder: " + ec.message());
   }
-  const std::string header = samplesCsvHeader(varied_keys_, target_names_);
+  const std::string header = samplesCsvHeader(varied_keys_, target_names_, region_columns_);
   if (mode == Mode::Resume && fs::exists(path_)) keepRowsOf(readWholeFile(path_), header);
   open(bytes_ == 0, header);
 }
@@ -185,7 +198,8 @@ void SamplesCsvWriter::open(bool new_file, const std::string& header) {
 }
 
 SamplesCsvWriter::SamplesCsvWriter(const Case& c, Mode mode)
-    : SamplesCsvWriter(fs::path(c.output.dir) / "samples.csv", variedKeys(c), targetNames(c), mode) {}
+    : SamplesCsvWriter(fs::path(c.output.dir) / "samples.csv", variedKeys(c), targetNames(c), mode,
+                       regionColumnNames(c.release.region)) {}
 
 SamplesCsvWriter::~SamplesCsvWriter() {
   if (fd_ >= 0) ::close(fd_);
@@ -195,6 +209,7 @@ SamplesCsvWriter::SamplesCsvWriter(SamplesCsvWriter&& o) noexcept
     : path_(std::move(o.path_)),
       varied_keys_(std::move(o.varied_keys_)),
       target_names_(std::move(o.target_names_)),
+      region_columns_(std::move(o.region_columns_)),
       fd_(std::exchange(o.fd_, -1)),
       rows_(o.rows_),
       bytes_(o.bytes_),
@@ -208,6 +223,7 @@ SamplesCsvWriter& SamplesCsvWriter::operator=(SamplesCsvWriter&& o) noexcept {
     path_ = std::move(o.path_);
     varied_keys_ = std::move(o.varied_keys_);
     target_names_ = std::move(o.target_names_);
+    region_columns_ = std::move(o.region_columns_);
     fd_ = std::exchange(o.fd_, -1);
     rows_ = o.rows_;
     bytes_ = o.bytes_;
@@ -226,7 +242,8 @@ void SamplesCsvWriter::write(std::span<const SampleResult> chunk) {
     if (r.sample != next)
       throw Error(path_.string() + ": samples must be written in order: expected sample " + std::to_string(next) +
                   ", got " + std::to_string(r.sample));
-    if (r.varied.size() != varied_keys_.size() || r.hits.size() != target_names_.size())
+    if (r.varied.size() != varied_keys_.size() || r.hits.size() != target_names_.size() ||
+        r.release.size() != region_columns_.size())
       throw Error(path_.string() + ": sample " + std::to_string(r.sample) + " has " + std::to_string(r.varied.size()) +
                   " varied values and " + std::to_string(r.hits.size()) + " target flags; the file has " +
                   std::to_string(varied_keys_.size()) + " and " + std::to_string(target_names_.size()));
@@ -289,15 +306,16 @@ void SamplesCsvWriter::close() {
 }
 
 std::vector<SampleResult> readSamplesCsv(const fs::path& path, const std::vector<std::string>& varied_keys,
-                                         const std::vector<std::string>& target_names) {
+                                         const std::vector<std::string>& target_names,
+                                         const std::vector<std::string>& region_columns) {
   const std::string text = readWholeFile(path);
-  const std::string header = samplesCsvHeader(varied_keys, target_names);
+  const std::string header = samplesCsvHeader(varied_keys, target_names, region_columns);
   std::vector<SampleResult> out;
   std::size_t pos = text.find('\n');
   if (pos == std::string::npos) return out;  // no complete header: nothing kept
   if (std::string_view(text).substr(0, pos) != header)
     throw Error(path.string() + ": header differs from the case's columns (" + header + ")");
-  const std::size_t ncol = 1 + varied_keys.size() + 11 + target_names.size() + 1;
+  const std::size_t ncol = 1 + varied_keys.size() + 11 + target_names.size() + region_columns.size() + 1;
   std::int64_t line_no = 1;
   std::vector<std::string> f;
   for (++pos; pos < text.size();) {
@@ -309,7 +327,7 @@ std::vector<SampleResult> readSamplesCsv(const fs::path& path, const std::vector
     if (f.size() != ncol)
       throw Error(path.string() + ":" + std::to_string(line_no) + ": expected " + std::to_string(ncol) +
                   " columns, got " + std::to_string(f.size()));
-    SampleResult r = parseRow(f, path, line_no, varied_keys, target_names);
+    SampleResult r = parseRow(f, path, line_no, varied_keys, target_names, region_columns);
     if (r.sample != static_cast<std::int64_t>(out.size()))
       throw Error(path.string() + ":" + std::to_string(line_no) + ": expected sample " + std::to_string(out.size()) +
                   ", got " + std::to_string(r.sample));

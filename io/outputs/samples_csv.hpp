@@ -18,7 +18,8 @@ namespace icetraj::io {
 /**
  * samples.csv, written in sample order in chunks during a run so that an interrupted run keeps
  * every sample it finished. Columns: `sample`, each varied key by its key path, then
- * `status,t,x,y,z,u,v,w,speed_rel,kinetic_energy,mass`, one 0/1 column per target name, then
+ * `status,t,x,y,z,u,v,w,speed_rel,kinetic_energy,mass`, one 0/1 column per target name, the
+ * release region's columns when the case has one (x0, y0, z0[, face]: regionColumnNames), then
  * `reason` (the failure reason; empty unless status is failed).
  *
  * @warning Mode::Truncate starts a new file. Mode::Resume keeps the rows already there (after
@@ -30,7 +31,8 @@ class SamplesCsvWriter {
   enum class Mode { Truncate, Resume };
 
   SamplesCsvWriter(const std::filesystem::path& path, std::vector<std::string> varied_keys,
-                   std::vector<std::string> target_names, Mode mode = Mode::Truncate);
+                   std::vector<std::string> target_names, Mode mode = Mode::Truncate,
+                   std::vector<std::string> region_columns = {});
   /// output.dir/samples.csv for a case: its monte_carlo.vary keys and target names.
   explicit SamplesCsvWriter(const Case& c, Mode mode = Mode::Truncate);
   ~SamplesCsvWriter();
@@ -69,11 +71,12 @@ class SamplesCsvWriter {
   const std::filesystem::path& path() const { return path_; }
   /// The header line's column names.
   static std::vector<std::string> columns(const std::vector<std::string>& varied_keys,
-                                          const std::vector<std::string>& target_names);
+                                          const std::vector<std::string>& target_names,
+                                          const std::vector<std::string>& region_columns = {});
 
  private:
   std::filesystem::path path_;
-  std::vector<std::string> varied_keys_, target_names_;
+  std::vector<std::string> varied_keys_, target_names_, region_columns_;
   int fd_ = -1;  // opened for appending; no user-space buffer: what write() returned is in the file
   std::int64_t rows_ = 0, bytes_ = 0;
   std::uint64_t digest_ = fnv1a({});
@@ -85,7 +88,8 @@ class SamplesCsvWriter {
 };
 
 /// The header line of samples.csv (no newline).
-std::string samplesCsvHeader(const std::vector<std::string>& varied_keys, const std::vector<std::string>& target_names);
+std::string samplesCsvHeader(const std::vector<std::string>& varied_keys, const std::vector<std::string>& target_names,
+                             const std::vector<std::string>& region_columns = {});
 /// One row of samples.csv (no newline).
 std::string samplesCsvRow(const SampleResult& r);
 
@@ -94,6 +98,7 @@ std::string samplesCsvRow(const SampleResult& r);
  * ignored. Throws icetraj::Error when the header differs from the one these keys and targets give.
  */
 std::vector<SampleResult> readSamplesCsv(const std::filesystem::path& path, const std::vector<std::string>& varied_keys,
-                                         const std::vector<std::string>& target_names);
+                                         const std::vector<std::string>& target_names,
+                                         const std::vector<std::string>& region_columns = {});
 
 }  // namespace icetraj::io

@@ -23,6 +23,7 @@ struct SampleResult {
   double kinetic_energy = 0;        // J: translational 1/2 m |v|^2 (airplane frame)
   double mass = 0;                  // kg
   std::vector<std::uint8_t> hits;   // one 0/1 per target, in case order
+  std::vector<double> release;      // release.region: x0, y0, z0 (m) and, for a boundary, the face id
   std::string reason;               // failed: why (empty otherwise)
 };
 

@@ -38,6 +38,7 @@
 #include "kernel/batch.hpp"
 #include "kernel/flowfield.hpp"
 #include "kernel/integrator.hpp"
+#include "kernel/vec3.hpp"
 
 namespace ik = icetraj::kernel;
 
@@ -1452,4 +1453,77 @@ monte_carlo: {samples: 1, seed: 1}
 }
 
 }  // namespace
+}  // namespace icetraj::io
+
+// ---- release.region -------------------------------------------------------------------------
+
+namespace icetraj::io {
+namespace {
+
+/// kSquareMc shed from a segment of the x-y plane (3dof: the in-plane normal z x t), 0.05 ft off
+/// it, the plate along it.
+std::string squareMcOnSegment(const char* sampling) {
+  std::string t = kSquareMc;
+  const std::string pos = "  position: [-0.3 ft, 0.4 ft, 0]\n";
+  t.replace(t.find(pos), pos.size(),
+            "  region: {segment: [[-0.5 ft, 0.3 ft, 0], [-0.1 ft, 0.6 ft, 0]], standoff: 0.05 ft, orientation: surface}\n");
+  const std::string seed = "  seed: 7\n";
+  t.replace(t.find(seed), seed.size(), seed + "  sampling: " + sampling + "\n");
+  return t;
+}
+
+}  // namespace
+
+TEST(CampaignRegion, PointsLieOnTheRegionStratifiedAndTheSameWhateverThreadsAndBatch) {
+  for (const char* sampling : {"random", "lhs", "sobol"}) {
+    SCOPED_TRACE(sampling);
+    const Case c = parseCase(squareMcOnSegment(sampling), "t.yaml");
+    const CampaignResult ref = runCampaign(c, memoryOnly(1, 64));
+    ASSERT_EQ(ref.samples.size(), 400u);
+    const Vec3 a{-0.5 * kFt, 0.3 * kFt, 0}, b{-0.1 * kFt, 0.6 * kFt, 0};
+    const Vec3 d = kernel::sub(b, a);
+    const Vec3 n = kernel::unit(Vec3{-d[1], d[0], 0});  // z x t
+    std::vector<int> strata(400, 0);
+    for (const SampleResult& r : ref.samples) {
+      ASSERT_EQ(r.release.size(), 3u);
+      const Vec3 p = kernel::sub({r.release[0], r.release[1], r.release[2]}, kernel::scale(n, 0.05 * kFt));
+      const double s = kernel::dot(kernel::sub(p, a), d) / kernel::dot(d, d);
+      EXPECT_NEAR(kernel::norm(kernel::sub(p, kernel::add(a, kernel::scale(d, s)))), 0, 1e-12);  // standoff along n
+      ASSERT_GE(s, 0);
+      ASSERT_LE(s, 1);
+      ++strata[std::min(399, int(s * 400))];
+    }
+    // LHS keeps one point per stratum of the segment (the region's deviate is a design dimension).
+    if (std::string(sampling) == "lhs") {
+      EXPECT_EQ(std::count(strata.begin(), strata.end(), 1), 400);
+    }
+    for (const auto& [threads, batch] : {std::pair{2, std::size_t{7}}, std::pair{2, std::size_t{1024}}}) {
+      const CampaignResult r = runCampaign(c, memoryOnly(threads, batch));
+      for (std::size_t i = 0; i < r.samples.size(); ++i) {
+        ASSERT_TRUE(sameSample(r.samples[i], ref.samples[i]));
+        ASSERT_EQ(r.samples[i].release, ref.samples[i].release) << i;
+      }
+    }
+  }
+}
+
+TEST(CampaignRegion, SamplesCsvHasTheReleasePointAndResumeReadsItBack) {
+  const Case c = parseCase(squareMcOnSegment("lhs"), "t.yaml");
+  const fs::path ref = freshDir("region_ref"), cut = freshDir("region_cut");
+  runCampaign(c, writing(ref, 2, 64));
+  const std::string csv = slurp(ref / "samples.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')).substr(csv.find("status")),
+            "status,t,x,y,z,u,v,w,speed_rel,kinetic_energy,mass,engine_inlet,x0,y0,z0,reason");
+  runCampaign(c, writing(cut, 1, 33));
+  interrupt(cut, 123, 100);
+  CampaignOptions o = writing(cut, 2, 512);
+  o.resume = true;
+  EXPECT_EQ(runCampaign(c, o).resumed_from, 123);
+  expectSameOutputs(ref, cut);
+  // The summary's case echo gives the region.
+  const Json s = Json::parse(slurp(ref / "summary.json"));
+  EXPECT_EQ(s["case"]["release"]["region"]["orientation"], "surface");
+  EXPECT_EQ(s["case"]["release"]["region"]["segment"].size(), 2u);
+}
+
 }  // namespace icetraj::io

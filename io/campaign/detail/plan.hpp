@@ -33,7 +33,7 @@ struct CampaignPlan {
   std::uint64_t seed = 0;
   SamplingMethod method = SamplingMethod::Random;
   std::string sampling;       // monte_carlo.sampling as written ("random" without monte_carlo)
-  std::size_t varied = 0;     // monte_carlo.vary keys
+  std::size_t varied = 0;     // design dimensions: monte_carlo.vary keys, then release.region's
   StopRule rule;
   std::int64_t chunk = 256;   // samples per chunk (chunkSize(n))
   std::int64_t chunks = 1;
