@@ -89,3 +89,32 @@ add_test(NAME mpi_resume_np2
 # (A pass expression makes ctest ignore the exit code: cmp's complaints fail it.)
 set_tests_properties(mpi_resume_np2 PROPERTIES LABELS mpi TIMEOUT 300 FIXTURES_REQUIRED mpi_square RUN_SERIAL TRUE
                      PASS_REGULAR_EXPRESSION "resumed: 1000 samples kept" FAIL_REGULAR_EXPRESSION "differ;EOF on;error")
+
+# release.region under mpirun: the region's deviates are design dimensions like the varied keys',
+# and its columns (x0, y0, z0) travel in the ranks' rows: 1 and 2 ranks write the same files.
+file(WRITE ${_mpi_out}/region_case.yaml "schema: 1
+name: MPI test, plates shed from a polyline in uniform flow
+units: si
+model: 3dof
+flowfield: {type: uniform, velocity: [60, 0, 0]}
+gravity: [0, -9.80665, 0]
+fragment: {shape: square_plate, length: 0.1, thickness: 0.01}
+aero: {model: flat_plate_empirical}
+release:
+  region: {polyline: [[0, 0, 0], [0.2, 0.1, 0], [0.3, 0.4, 0]], standoff: 0.02, orientation: surface}
+integration: {dt: 1e-3, t_max: 1}
+stop: {plane: {axis: x, at: 5}}
+targets:
+  - name: strip
+    circle: {center: [5, 0.3, 0], diameter: 0.6}
+monte_carlo:
+  samples: 3000
+  seed: 5
+  sampling: lhs
+  vary:
+    release.orientation: {uniform: [-20 deg, 20 deg]}
+output: {trajectories: 3, footprint_bins: 0.1, plots: false}
+")
+icetraj_mpi_run(region_np1 0 ${_mpi_out}/region_case.yaml mpi_region --threads 2 --quiet --no-plots)
+icetraj_mpi_run(region_np2 2 ${_mpi_out}/region_case.yaml mpi_region --threads 1 --quiet --no-plots)
+icetraj_mpi_compare(region_np1_np2 region_np1 region_np2 mpi_region samples.csv footprint.csv checkpoint.json)
