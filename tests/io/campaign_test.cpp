@@ -1527,3 +1527,57 @@ TEST(CampaignRegion, SamplesCsvHasTheReleasePointAndResumeReadsItBack) {
 }
 
 }  // namespace icetraj::io
+
+namespace icetraj::io {
+
+// A boundary region of a 2-D mesh: the wall y = -1 (line faces, uniform by length), 0.05 off it
+// into the air (+y), the same bits whatever the threads and batch, and the face column.
+TEST(CampaignRegion, OnA2DMeshWallWithTheFaceColumn) {
+  const fs::path dir = freshDir("region_mesh2d");
+  mesh::RawMesh raw = mesh::planarMesh(40, 20, {-1, -1, 0}, {3, 1, 0}, 0.0, 3);
+  const double a[3] = {60, 0, 0};
+  const double G[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  mesh::addLinearField(raw, "U", 3, a, G, false);
+  writeVtu((dir / "field.vtu").string(), raw);
+  const std::string text = "units: si\nmodel: 3dof\nflowfield: {type: mesh, file: " + (dir / "field.vtu").string() +
+                           R"yaml(, outside: stop}
+gravity: [0, 0, 0]
+fragment: {shape: square_plate, length: 0.05, thickness: 0.005}
+aero: {model: flat_plate_empirical}
+release:
+  region: {boundary: wall, box: {min: [0, -2, -1], max: [2, 0, 1]}, standoff: 0.05, orientation: surface}
+integration: {dt: 1e-3, t_max: 2}
+stop: {plane: {axis: x, at: 2.9}}
+targets: [{name: strip, circle: {center: [2.9, -0.9, 0], diameter: 0.2}}]
+monte_carlo: {samples: 400, seed: 3, sampling: lhs}
+output: {trajectories: 0, plots: false, dir: )yaml" + (dir / "out").string() + "}\n";
+  const Case c = parseCase(text, (dir / "case.yaml").string());
+  const CampaignResult ref = runCampaign(c, memoryOnly(1, 16));
+  ASSERT_EQ(ref.samples.size(), 400u);
+  std::vector<int> strata(400, 0);
+  for (const auto& r : ref.samples) {
+    ASSERT_EQ(r.release.size(), 4u);
+    EXPECT_NEAR(r.release[1], -1 + 0.05, 1e-12);  // the standoff along the wall's air-side normal
+    // Faces whose centroid is in the box: x from 0 to 2 (mesh spacing 0.1, centroids at 0.05 + 0.1 k).
+    ASSERT_GE(r.release[0], 0.0);
+    ASSERT_LE(r.release[0], 2.0);
+    ASSERT_EQ(r.release[3], std::floor(r.release[3]));
+    ++strata[std::min(399, int(r.release[0] / 2 * 400))];
+  }
+  EXPECT_EQ(std::count(strata.begin(), strata.end(), 1), 400);  // LHS: one point per 400th of the length
+  int crossed = 0;
+  for (const auto& r : ref.samples) crossed += r.status == ik::Status::Crossed;
+  EXPECT_GT(crossed, 300);  // the air carries most plates downstream (a meaningful comparison)
+  for (const auto& cf : {std::pair<int, std::size_t>{2, 16}, {2, 1024}}) {
+    const CampaignResult r = runCampaign(c, memoryOnly(cf.first, cf.second));
+    for (std::size_t i = 0; i < r.samples.size(); ++i) {
+      ASSERT_TRUE(sameSample(r.samples[i], ref.samples[i]));
+      ASSERT_EQ(r.samples[i].release, ref.samples[i].release) << i;
+    }
+  }
+  runCampaign(c, writing(dir / "out", 2, 64));
+  const std::string csv = slurp(dir / "out" / "samples.csv");
+  EXPECT_NE(csv.substr(0, csv.find('\n')).find(",strip,x0,y0,z0,face,reason"), std::string::npos);
+}
+
+}  // namespace icetraj::io
