@@ -103,7 +103,7 @@ class Result {
  public:
   std::int64_t sampleCount() const { return std::int64_t(res_.samples.size()); }
   /// samples.csv's columns, in its order ("sample", the varied keys, "status", "t", ..., the
-  /// targets, "reason").
+  /// targets, with release.region "x0", "y0", "z0" (and "face"), "reason").
   const std::vector<std::string>& columnNames() const { return columns_; }
   /// A numeric column by its samples.csv name into out (sampleCount() values): the values that
   /// samples.csv holds, bit for bit; "status" as kernel::Status codes (0 active .. 5 failed), a

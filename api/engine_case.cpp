@@ -51,7 +51,7 @@ std::string Case::json() const { return io::caseToJson(*case_); }
 namespace {
 /// What column `name` of samples.csv is: a fixed column, a varied key or a target (index).
 struct ColumnRef {
-  enum Kind { Sample, Varied, Status, Fixed, Target, Reason, None } kind = None;
+  enum Kind { Sample, Varied, Status, Fixed, Target, Release, Reason, None } kind = None;
   int index = 0;
 };
 constexpr const char* kFixed[] = {"t", "x", "y", "z", "u", "v", "w", "speed_rel", "kinetic_energy", "mass"};
@@ -66,6 +66,9 @@ ColumnRef columnRef(const io::CampaignResult& res, const io::Case& c, std::strin
     if (name == res.varied_keys[k]) return {ColumnRef::Varied, int(k)};
   for (std::size_t k = 0; k < c.targets.size(); ++k)
     if (name == c.targets[k].name) return {ColumnRef::Target, int(k)};
+  const std::vector<std::string> region = io::regionColumnNames(c.release.region);  // x0, y0, z0[, face]
+  for (std::size_t k = 0; k < region.size(); ++k)
+    if (name == region[k]) return {ColumnRef::Release, int(k)};
   return {};
 }
 
@@ -98,6 +101,7 @@ void Result::column(std::string_view name, std::span<double> out) const {
       case ColumnRef::Status: out[i] = double(static_cast<int>(r.status)); break;
       case ColumnRef::Fixed: out[i] = fixedValue(r, ref.index); break;
       case ColumnRef::Target: out[i] = r.hits[std::size_t(ref.index)] ? 1.0 : 0.0; break;
+      case ColumnRef::Release: out[i] = r.release[std::size_t(ref.index)]; break;
       default: break;
     }
   }
@@ -151,7 +155,7 @@ Result run(const Case& c, const RunOptions& opt) {
   r.res_ = io::runCampaign(*r.case_, co);
   std::vector<std::string> targets;
   for (const auto& t : r.case_->targets) targets.push_back(t.name);
-  r.columns_ = io::SamplesCsvWriter::columns(r.res_.varied_keys, targets);
+  r.columns_ = io::SamplesCsvWriter::columns(r.res_.varied_keys, targets, io::regionColumnNames(r.case_->release.region));
   return r;
 }
 

@@ -84,7 +84,7 @@ SampleResult invalidSample(const CampaignSetup& setup, std::int64_t sample, cons
     r.release.assign(regionColumnNames(c.release.region).size(), std::numeric_limits<double>::quiet_NaN());
   r.status = Status::Failed;
   r.t = 0;
-  r.position = c.release.position;
+  r.position = release.size() >= 3 ? Vec3{release[0], release[1], release[2]} : c.release.position;
   r.velocity = c.release.velocity;
   r.speed_rel = r.kinetic_energy = r.mass = std::numeric_limits<double>::quiet_NaN();
   r.hits.assign(c.targets.size(), 0);

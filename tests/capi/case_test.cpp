@@ -69,7 +69,9 @@ fs::path scratch(const std::string& name) {
 // The same case and seed: icetraj_run gives every sample bit for bit what icetraj-batch writes,
 // in memory and into a folder (a uniform-flow campaign and a mesh one).
 TEST(CapiCase, RunGivesTheSamplesIcetrajBatchWrites) {
-  for (const char* name : {"cases/uniform_2d_square_mc.yaml", "cases/smoke/mesh_6dof_mc.yaml"}) {
+  // (region_mesh_wall: release.region's columns x0, y0, z0 and face too)
+  for (const char* name :
+       {"cases/uniform_2d_square_mc.yaml", "cases/smoke/mesh_6dof_mc.yaml", "cases/smoke/region_mesh_wall.yaml"}) {
     const std::string path = std::string(ICETRAJ_SOURCE_DIR) + "/" + name;
     const fs::path cli = scratch(fs::path(name).stem().string() + "_cli");
     const std::string cmd = std::string("\"") + ICETRAJ_BATCH_EXE + "\" \"" + path +
