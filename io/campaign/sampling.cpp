@@ -250,7 +250,8 @@ SampleDesign::SampleDesign(SamplingMethod method, std::uint64_t seed, std::int64
     case SamplingMethod::Sobol: {
       if (parameters > static_cast<std::size_t>(kSobolMaxDimensions))
         throw InputError("monte_carlo.sampling: sobol supports up to " + std::to_string(kSobolMaxDimensions) +
-                         " varied keys (got " + std::to_string(parameters) + "); use lhs or random");
+                         " dimensions: varied keys, and release.region's 1 or 2 (got " + std::to_string(parameters) +
+                         "); use lhs or random");
       if (samples > kSobolMaxPoints)
         throw InputError("monte_carlo.sampling: sobol supports up to 2^32 samples (got " + std::to_string(samples) + ")");
       scramble_seed_.resize(d_);
