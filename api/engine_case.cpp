@@ -53,7 +53,7 @@ namespace {
 /// What column `name` of samples.csv is: a fixed column, a varied key, a target or a (target,
 /// criterion) pair (index).
 struct ColumnRef {
-  enum Kind { Sample, Varied, Status, Fixed, Target, Criterion, Reason, None } kind = None;
+  enum Kind { Sample, Varied, Status, Fixed, Target, Criterion, Release, Reason, None } kind = None;
   int index = 0;
 };
 constexpr const char* kFixed[] = {"t", "x", "y", "z", "u", "v", "w", "speed_rel", "kinetic_energy", "mass"};
@@ -71,6 +71,9 @@ ColumnRef columnRef(const io::CampaignResult& res, const io::Case& c, std::strin
   const std::vector<std::string> criteria = io::criterionColumnNames(c.targets);
   for (std::size_t k = 0; k < criteria.size(); ++k)
     if (name == criteria[k]) return {ColumnRef::Criterion, int(k)};
+  const std::vector<std::string> region = io::regionColumnNames(c.release.region);  // x0, y0, z0[, face]
+  for (std::size_t k = 0; k < region.size(); ++k)
+    if (name == region[k]) return {ColumnRef::Release, int(k)};
   return {};
 }
 
@@ -104,6 +107,7 @@ void Result::column(std::string_view name, std::span<double> out) const {
       case ColumnRef::Fixed: out[i] = fixedValue(r, ref.index); break;
       case ColumnRef::Target: out[i] = r.hits[std::size_t(ref.index)] ? 1.0 : 0.0; break;
       case ColumnRef::Criterion: out[i] = r.criteria[std::size_t(ref.index)] ? 1.0 : 0.0; break;
+      case ColumnRef::Release: out[i] = r.release[std::size_t(ref.index)]; break;
       default: break;
     }
   }
@@ -157,7 +161,8 @@ Result run(const Case& c, const RunOptions& opt) {
   r.res_ = io::runCampaign(*r.case_, co);
   std::vector<std::string> targets;
   for (const auto& t : r.case_->targets) targets.push_back(t.name);
-  r.columns_ = io::SamplesCsvWriter::columns(r.res_.varied_keys, targets, io::criterionColumnNames(r.case_->targets));
+  r.columns_ = io::SamplesCsvWriter::columns(r.res_.varied_keys, targets, io::criterionColumnNames(r.case_->targets),
+                                             io::regionColumnNames(r.case_->release.region));
   return r;
 }
 

@@ -20,7 +20,8 @@ namespace icetraj::io {
  * every sample it finished. Columns: `sample`, each varied key by its key path, then
  * `status,t,x,y,z,u,v,w,speed_rel,kinetic_energy,mass`, one 0/1 column per target name, one 0/1
  * column per (target, criterion) pair named `<target>.<criterion>` (hit and criterion; only when
- * some target has criteria), then `reason` (the failure reason; empty unless status is failed).
+ * some target has criteria), the release region's columns when the case has one (x0, y0, z0[,
+ * face]: regionColumnNames), then `reason` (the failure reason; empty unless status is failed).
  *
  * @warning Mode::Truncate starts a new file. Mode::Resume keeps the rows already there (after
  *   checking the header, and cutting off a last row that an interruption left incomplete) and
@@ -31,10 +32,10 @@ class SamplesCsvWriter {
   enum class Mode { Truncate, Resume };
 
   /// @param criterion_columns the (target, criterion) columns (criterionColumnNames), in the
-  ///   order of SampleResult::criteria.
+  ///   order of SampleResult::criteria; @param region_columns regionColumnNames (SampleResult::release).
   SamplesCsvWriter(const std::filesystem::path& path, std::vector<std::string> varied_keys,
                    std::vector<std::string> target_names, Mode mode = Mode::Truncate,
-                   std::vector<std::string> criterion_columns = {});
+                   std::vector<std::string> criterion_columns = {}, std::vector<std::string> region_columns = {});
   /// output.dir/samples.csv for a case: its monte_carlo.vary keys and target names.
   explicit SamplesCsvWriter(const Case& c, Mode mode = Mode::Truncate);
   ~SamplesCsvWriter();
@@ -74,11 +75,12 @@ class SamplesCsvWriter {
   /// The header line's column names.
   static std::vector<std::string> columns(const std::vector<std::string>& varied_keys,
                                           const std::vector<std::string>& target_names,
-                                          const std::vector<std::string>& criterion_columns = {});
+                                          const std::vector<std::string>& criterion_columns = {},
+                                          const std::vector<std::string>& region_columns = {});
 
  private:
   std::filesystem::path path_;
-  std::vector<std::string> varied_keys_, target_names_, criterion_columns_;
+  std::vector<std::string> varied_keys_, target_names_, criterion_columns_, region_columns_;
   int fd_ = -1;  // opened for appending; no user-space buffer: what write() returned is in the file
   std::int64_t rows_ = 0, bytes_ = 0;
   std::uint64_t digest_ = fnv1a({});
@@ -91,7 +93,8 @@ class SamplesCsvWriter {
 
 /// The header line of samples.csv (no newline).
 std::string samplesCsvHeader(const std::vector<std::string>& varied_keys, const std::vector<std::string>& target_names,
-                             const std::vector<std::string>& criterion_columns = {});
+                             const std::vector<std::string>& criterion_columns = {},
+                             const std::vector<std::string>& region_columns = {});
 /// One row of samples.csv (no newline).
 std::string samplesCsvRow(const SampleResult& r);
 
@@ -101,6 +104,7 @@ std::string samplesCsvRow(const SampleResult& r);
  */
 std::vector<SampleResult> readSamplesCsv(const std::filesystem::path& path, const std::vector<std::string>& varied_keys,
                                          const std::vector<std::string>& target_names,
-                                         const std::vector<std::string>& criterion_columns = {});
+                                         const std::vector<std::string>& criterion_columns = {},
+                                         const std::vector<std::string>& region_columns = {});
 
 }  // namespace icetraj::io

@@ -26,6 +26,7 @@ struct SampleResult {
   /// One 0/1 per (target, criterion) pair (criterionColumns, io/results/criteria_eval.hpp): the
   /// target hit and the criterion holds; empty when no target has criteria.
   std::vector<std::uint8_t> criteria;
+  std::vector<double> release;      // release.region: x0, y0, z0 (m) and, for a boundary, the face id
   std::string reason;               // failed: why (empty otherwise)
 };
 

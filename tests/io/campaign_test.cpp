@@ -38,6 +38,7 @@
 #include "kernel/batch.hpp"
 #include "kernel/flowfield.hpp"
 #include "kernel/integrator.hpp"
+#include "kernel/vec3.hpp"
 
 namespace ik = icetraj::kernel;
 
@@ -1644,4 +1645,131 @@ TEST(CampaignCriteria, ResumeWritesTheSameOutputs) {
 }
 
 }  // namespace
+}  // namespace icetraj::io
+
+// ---- release.region -------------------------------------------------------------------------
+
+namespace icetraj::io {
+namespace {
+
+/// kSquareMc shed from a segment of the x-y plane (3dof: the in-plane normal z x t), 0.05 ft off
+/// it, the plate along it.
+std::string squareMcOnSegment(const char* sampling) {
+  std::string t = kSquareMc;
+  const std::string pos = "  position: [-0.3 ft, 0.4 ft, 0]\n";
+  t.replace(t.find(pos), pos.size(),
+            "  region: {segment: [[-0.5 ft, 0.3 ft, 0], [-0.1 ft, 0.6 ft, 0]], standoff: 0.05 ft, orientation: surface}\n");
+  const std::string seed = "  seed: 7\n";
+  t.replace(t.find(seed), seed.size(), seed + "  sampling: " + sampling + "\n");
+  return t;
+}
+
+}  // namespace
+
+TEST(CampaignRegion, PointsLieOnTheRegionStratifiedAndTheSameWhateverThreadsAndBatch) {
+  for (const char* sampling : {"random", "lhs", "sobol"}) {
+    SCOPED_TRACE(sampling);
+    const Case c = parseCase(squareMcOnSegment(sampling), "t.yaml");
+    const CampaignResult ref = runCampaign(c, memoryOnly(1, 64));
+    ASSERT_EQ(ref.samples.size(), 400u);
+    const Vec3 a{-0.5 * kFt, 0.3 * kFt, 0}, b{-0.1 * kFt, 0.6 * kFt, 0};
+    const Vec3 d = kernel::sub(b, a);
+    const Vec3 n = kernel::unit(Vec3{-d[1], d[0], 0});  // z x t
+    std::vector<int> strata(400, 0);
+    for (const SampleResult& r : ref.samples) {
+      ASSERT_EQ(r.release.size(), 3u);
+      const Vec3 p = kernel::sub({r.release[0], r.release[1], r.release[2]}, kernel::scale(n, 0.05 * kFt));
+      const double s = kernel::dot(kernel::sub(p, a), d) / kernel::dot(d, d);
+      EXPECT_NEAR(kernel::norm(kernel::sub(p, kernel::add(a, kernel::scale(d, s)))), 0, 1e-12);  // standoff along n
+      ASSERT_GE(s, 0);
+      ASSERT_LE(s, 1);
+      ++strata[std::min(399, int(s * 400))];
+    }
+    // LHS keeps one point per stratum of the segment (the region's deviate is a design dimension).
+    if (std::string(sampling) == "lhs") {
+      EXPECT_EQ(std::count(strata.begin(), strata.end(), 1), 400);
+    }
+    for (const auto& [threads, batch] : {std::pair{2, std::size_t{7}}, std::pair{2, std::size_t{1024}}}) {
+      const CampaignResult r = runCampaign(c, memoryOnly(threads, batch));
+      for (std::size_t i = 0; i < r.samples.size(); ++i) {
+        ASSERT_TRUE(sameSample(r.samples[i], ref.samples[i]));
+        ASSERT_EQ(r.samples[i].release, ref.samples[i].release) << i;
+      }
+    }
+  }
+}
+
+TEST(CampaignRegion, SamplesCsvHasTheReleasePointAndResumeReadsItBack) {
+  const Case c = parseCase(squareMcOnSegment("lhs"), "t.yaml");
+  const fs::path ref = freshDir("region_ref"), cut = freshDir("region_cut");
+  runCampaign(c, writing(ref, 2, 64));
+  const std::string csv = slurp(ref / "samples.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')).substr(csv.find("status")),
+            "status,t,x,y,z,u,v,w,speed_rel,kinetic_energy,mass,engine_inlet,x0,y0,z0,reason");
+  runCampaign(c, writing(cut, 1, 33));
+  interrupt(cut, 123, 100);
+  CampaignOptions o = writing(cut, 2, 512);
+  o.resume = true;
+  EXPECT_EQ(runCampaign(c, o).resumed_from, 123);
+  expectSameOutputs(ref, cut);
+  // The summary's case echo gives the region.
+  const Json s = Json::parse(slurp(ref / "summary.json"));
+  EXPECT_EQ(s["case"]["release"]["region"]["orientation"], "surface");
+  EXPECT_EQ(s["case"]["release"]["region"]["segment"].size(), 2u);
+}
+
+}  // namespace icetraj::io
+
+namespace icetraj::io {
+
+// A boundary region of a 2-D mesh: the wall y = -1 (line faces, uniform by length), 0.05 off it
+// into the air (+y), the same bits whatever the threads and batch, and the face column.
+TEST(CampaignRegion, OnA2DMeshWallWithTheFaceColumn) {
+  const fs::path dir = freshDir("region_mesh2d");
+  mesh::RawMesh raw = mesh::planarMesh(40, 20, {-1, -1, 0}, {3, 1, 0}, 0.0, 3);
+  const double a[3] = {60, 0, 0};
+  const double G[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};
+  mesh::addLinearField(raw, "U", 3, a, G, false);
+  writeVtu((dir / "field.vtu").string(), raw);
+  const std::string text = "units: si\nmodel: 3dof\nflowfield: {type: mesh, file: " + (dir / "field.vtu").string() +
+                           R"yaml(, outside: stop}
+gravity: [0, 0, 0]
+fragment: {shape: square_plate, length: 0.05, thickness: 0.005}
+aero: {model: flat_plate_empirical}
+release:
+  region: {boundary: wall, box: {min: [0, -2, -1], max: [2, 0, 1]}, standoff: 0.05, orientation: surface}
+integration: {dt: 1e-3, t_max: 2}
+stop: {plane: {axis: x, at: 2.9}}
+targets: [{name: strip, circle: {center: [2.9, -0.9, 0], diameter: 0.2}}]
+monte_carlo: {samples: 400, seed: 3, sampling: lhs}
+output: {trajectories: 0, plots: false, dir: )yaml" + (dir / "out").string() + "}\n";
+  const Case c = parseCase(text, (dir / "case.yaml").string());
+  const CampaignResult ref = runCampaign(c, memoryOnly(1, 16));
+  ASSERT_EQ(ref.samples.size(), 400u);
+  std::vector<int> strata(400, 0);
+  for (const auto& r : ref.samples) {
+    ASSERT_EQ(r.release.size(), 4u);
+    EXPECT_NEAR(r.release[1], -1 + 0.05, 1e-12);  // the standoff along the wall's air-side normal
+    // Faces whose centroid is in the box: x from 0 to 2 (mesh spacing 0.1, centroids at 0.05 + 0.1 k).
+    ASSERT_GE(r.release[0], 0.0);
+    ASSERT_LE(r.release[0], 2.0);
+    ASSERT_EQ(r.release[3], std::floor(r.release[3]));
+    ++strata[std::min(399, int(r.release[0] / 2 * 400))];
+  }
+  EXPECT_EQ(std::count(strata.begin(), strata.end(), 1), 400);  // LHS: one point per 400th of the length
+  int crossed = 0;
+  for (const auto& r : ref.samples) crossed += r.status == ik::Status::Crossed;
+  EXPECT_GT(crossed, 300);  // the air carries most plates downstream (a meaningful comparison)
+  for (const auto& cf : {std::pair<int, std::size_t>{2, 16}, {2, 1024}}) {
+    const CampaignResult r = runCampaign(c, memoryOnly(cf.first, cf.second));
+    for (std::size_t i = 0; i < r.samples.size(); ++i) {
+      ASSERT_TRUE(sameSample(r.samples[i], ref.samples[i]));
+      ASSERT_EQ(r.samples[i].release, ref.samples[i].release) << i;
+    }
+  }
+  runCampaign(c, writing(dir / "out", 2, 64));
+  const std::string csv = slurp(dir / "out" / "samples.csv");
+  EXPECT_NE(csv.substr(0, csv.find('\n')).find(",strip,x0,y0,z0,face,reason"), std::string::npos);
+}
+
 }  // namespace icetraj::io
