@@ -11,13 +11,9 @@
 # about the normal by a uniform +-180 deg and tilted off it by +-10 deg in pitch and roll.
 # Axes, flowfield, fragment sizes, aero ranges, stop plane and target: as cases/wing_iced.yaml
 # (whose header says what each assumes); the target is the same illustrative 1 ft inlet.
-# Outcome (20,000 samples, seed 1): 8383 crossed, 11616 struck the wing (most of those shed ahead
-# of the nose, which the air drives back into it), P(engine_inlet) = 0.0107 [0.0094, 0.0123]
-# (the point release of wing_iced.yaml, whose footprint the inlet was placed in: 0.380). About 3
-# plates in 20,000, shed ahead of the nose, reach the wall at the nose and their state blows up
-# within one step instead of ending as an impact (with dt 5e-4, 2e-4 and 1e-4 s alike; the flow
-# sampled along the path before it is 40-60 m/s): one is counted failed, the others crossed far
-# off the plane (no target hit). The cause is not known yet (an RK4 stage in a wall cell?).
+# Outcome (20,000 samples, seed 1): 8381 crossed, 11619 struck the wing (most of those shed ahead
+# of the nose, which the air drives back into it), P(engine_inlet) = 0.01075 [0.0094, 0.0123]
+# (the point release of wing_iced.yaml, whose footprint the inlet was placed in: 0.380).
 schema: 1
 name: 6-DOF Monte Carlo, rectangular plates shed from the iced GLC-305 leading edge between 45% and 55% semispan
 units: us

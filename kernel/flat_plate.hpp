@@ -22,6 +22,12 @@ inline constexpr double kCdLow2 = 1.25 * 0.531;
 inline constexpr double kCdHigh = 1.25 * 1.17;
 inline constexpr double kArmLow = 0.25;                // eq 3.61: centre of pressure at c/4
 inline constexpr double kArmHigh = 0.05;               // eq 3.61: ... and at c/20 above 35 deg
+/// tan(60 deg): the low piece's formulas are evaluated at |tan alpha| <= this. Locking needs them
+/// a little past the 35 deg switch, never far: CD_low grows as tan^2 and is unbounded broadside,
+/// where a locked stage can land when the air jumps within a step (a stage point behind a wall
+/// gets zero air velocity; the mesh's edge, the freestream). Unclamped, one such stage gave a
+/// 6-DOF plate 6e4 rad/s and sent it 0.3 m in a 5e-4 s step past the wall it was striking.
+inline constexpr double kTanLowLimit = 1.7320508075688772;
 
 /// The smooth pieces of the 3/4-DOF curves over one 180-deg period of alpha.
 enum Piece : int {
@@ -57,7 +63,9 @@ ICETRAJ_INLINE void coefficients(int p, double s, double c, double& cl, double& 
   // Low piece: evaluate on a_w = alpha wrapped into (-90, 90]: cos(a_w) >= 0.
   const double sw = c >= 0.0 ? s : -s;
   const double cw = std::fabs(c);
-  const double cl_low = kClLow * sw / (cw > 1e-300 ? cw : 1e-300);
+  constexpr double kClLowLimit = kClLow * kTanLowLimit;
+  const double cl_w = kClLow * sw / (cw > 1e-300 ? cw : 1e-300);
+  const double cl_low = cl_w > kClLowLimit ? kClLowLimit : (cl_w < -kClLowLimit ? -kClLowLimit : cl_w);
   const double cd_low = kCdLow0 + kCdLow2 * cl_low * cl_low;
   const double cn_low = cd_low * sw + cl_low * cw;  // eq 3.60
   // High pieces: evaluate on a_r = alpha mod 180 in [0, 180): sin(a_r) >= 0.
@@ -123,7 +131,10 @@ ICETRAJ_INLINE void coefficients6(int p, const double v[3], double cf[3], double
   const double sa = vn_abs * inv_v;                   // sin(alpha)
   const double ca = vmag > 0.0 ? vp_abs * inv_v : 1.0;  // cos(alpha)
   const bool low = p == 0;
-  const double cl_low = kClLow * vn_abs * inv_vp;  // 1.31 tan(alpha); the low piece has |v_p| > 0
+  // 1.31 tan(alpha), tan(alpha) at most kTanLowLimit (the low piece has |v_p| > 0; a locked stage
+  // past the switch may not)
+  const double cl_n = kClLow * vn_abs * inv_vp;
+  const double cl_low = cl_n > kClLow * kTanLowLimit ? kClLow * kTanLowLimit : cl_n;
   const double cl_v = low ? cl_low : kClHigh * ca;
   const double cd_v = low ? kCdLow0 + kCdLow2 * cl_low * cl_low : kCdHigh * sa;
   // Cm keeps its nominal value; the lift and drag factors scale CL and CD in the forces.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "kernel/batch.hpp"
+#include "kernel/flat_plate.hpp"
 #include "kernel/flowfield.hpp"
 #include "kernel/integrator.hpp"
 #include "kernel/rotation.hpp"
@@ -590,5 +591,91 @@ TEST(LaneIndependence, TrajectoryBitwiseSameInAnyBatchAndLane) {
       EXPECT_EQ(diff, 0u) << toString(su.model) << (su.cylinder ? " cylinder" : "") << " batch " << pl.n << " lane "
                           << pl.lane;
     }
+  }
+}
+
+// ---- a locked aerodynamic piece where the air jumps ----------------------------------------
+
+namespace {
+
+/// A wall at y = 0: 65 m/s along +x above it, no air and kFlowWall below it (as a mesh gives
+/// behind a wall face).
+class WallBelowY0 : public ik::FlowField {
+ public:
+  void sample(const ik::FlowQuery& q) const override {
+    for (std::size_t i = 0; i < q.n; ++i) {
+      if (!q.active[i]) continue;
+      const bool behind = q.y[i] <= 0.0;
+      q.u[i] = behind ? 0.0 : 65.0;
+      q.v[i] = 0.0;
+      q.w[i] = 0.0;
+      if (q.flag) q.flag[i] = behind ? ik::kFlowWall : ik::kFlowOk;
+    }
+  }
+};
+
+}  // namespace
+
+TEST(Impact, ALockedLowPieceStaysBoundedWhenTheStagesFallBehindAWall) {
+  // A 6-DOF plate lying on the wall (body z along +y), flying into it at 8 m/s. In the air its
+  // relative velocity is nearly in its plane (alpha 7 deg, the low piece); a stage behind the
+  // wall sees no air, so there the relative velocity is along the normal (alpha ~90 deg) with the
+  // low piece still locked. Its formulas (CL = 1.31 tan alpha, CD ~ tan^2) must not be taken
+  // there: unclamped they gave the plate 6e4 rad/s and sent it 0.3 m past the wall in one step
+  // (cases/wing_iced_region.yaml, ~3 plates in 20,000), counted as crossed far off the plane.
+  WallBelowY0 wall;
+  ik::IntegratorConfig cfg;
+  cfg.model = ik::Model::Dof6;
+  cfg.aero = ik::AeroModel::FlatPlate6Dof;
+  cfg.gravity = {0, 0, 0};
+  cfg.dt = 5e-4;
+  cfg.t_max = 1.0;
+  ik::FragmentParams p;
+  p.mass = 0.34;
+  p.area = 0.37 * 0.156;
+  p.chord = 0.156;
+  p.inertia = {{{7e-4, 0, 0}, {0, 3.9e-3, 0}, {0, 0, 4.6e-3}}};
+  p.damping = {0.033, 0.033, 0.033};
+  ik::FragmentState s;
+  s.position = {0, 1e-3, 0};  // 1 mm above the wall: the first step's later stages fall behind it
+  s.velocity = {0.01, -8.0, 0};
+  const double h = std::sqrt(0.5);
+  s.q = {h, -h, 0, 0};  // -90 deg about x: body z on airplane +y
+  // Without switch location the locked step is kept, as it is for a lane that switched within
+  // the last few steps (the chatter rule), the path the wing's plates took.
+  for (bool locate : {true, false}) {
+    cfg.locate_switches = locate;
+    const Flight f = fly(cfg, wall, s, p);
+    ASSERT_EQ(f.status, ik::Status::Impact) << locate;
+    const ik::FragmentState& e = f.event.state;
+    EXPECT_NEAR(e.position[1], 0.0, 1e-6) << locate;  // struck at the wall
+    EXPECT_LT(std::hypot(e.velocity[0], e.velocity[1], e.velocity[2]), 70.0) << locate;  // no faster than the air
+    EXPECT_LT(std::hypot(e.body_rates[0], e.body_rates[1], e.body_rates[2]), 100.0) << locate;
+  }
+}
+
+TEST(FlatPlate, TheLowPieceIsClampedFarPastItsSwitchOnly) {
+  namespace fp = ik::flat_plate;
+  // 3/4-DOF: the low piece's CL is 1.31 tan(alpha) up to 60 deg, then held.
+  for (double deg : {10.0, 35.0, 50.0, 59.9}) {
+    double cl, cd, cm;
+    const double a = deg * M_PI / 180;
+    fp::coefficients(fp::kLow, std::sin(a), std::cos(a), cl, cd, cm);
+    EXPECT_NEAR(cl, fp::kClLow * std::tan(a), 1e-12 * (1 + cl)) << deg;
+  }
+  for (double deg : {60.1, 80.0, 89.999, 90.0}) {
+    double cl, cd, cm;
+    const double a = deg * M_PI / 180;
+    fp::coefficients(fp::kLow, std::sin(a), std::cos(a), cl, cd, cm);
+    EXPECT_NEAR(cl, fp::kClLow * fp::kTanLowLimit, 1e-12) << deg;
+    EXPECT_TRUE(std::isfinite(cd) && cd < 3.5) << deg;  // 0.0125 + 0.664 (1.31 tan 60)^2 = 3.43
+  }
+  // 6-DOF: the same on the normal and in-plane components, broadside included.
+  for (double vp : {1.0, 0.1, 1e-6}) {
+    const double v[3] = {vp, 0, 1.0};
+    double cf[3], cmv[3], cl, cd, cm;
+    fp::coefficients6(0, v, cf, cmv, cl, cd, cm);
+    EXPECT_NEAR(cl, fp::kClLow * std::min(1.0 / vp, fp::kTanLowLimit), 1e-12) << vp;
+    for (double x : {cf[0], cf[1], cf[2], cmv[0], cmv[1], cmv[2]}) EXPECT_TRUE(std::isfinite(x) && std::fabs(x) < 5.0) << vp;
   }
 }
