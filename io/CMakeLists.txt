@@ -6,6 +6,7 @@
 #   flowfield/ icetraj::flowfield  the case's flowfield (uniform, analytic, mesh), made on first use
 #   results/   icetraj::results    per-sample results and their tallies: footprints, targets, wall impacts
 #   outputs/   icetraj::outputs    the writers: samples.csv, footprint.csv, summary.json, trajectories, .vtu
+#   analysis/  icetraj::io_analysis  estimators on a campaign's outputs: Sobol indices, subset simulation
 #   campaign/  icetraj::campaign   the Monte Carlo driver: sampling, lanes, checkpoint and resume, MPI
 # The rooms are compiled into one shared library, libicetraj_io.so (icetraj::io): each room is an
 # OBJECT library (target icetraj_NAME: its sources and the libraries they use), and in this tree
@@ -46,8 +47,10 @@ icetraj_io_room(flowfield TARGET flowfield PUBLIC icetraj_case icetraj::kernel
 icetraj_io_room(results TARGET results PUBLIC icetraj_case icetraj::kernel PRIVATE icetraj::mesh)
 icetraj_io_room(outputs TARGET outputs PUBLIC icetraj_results icetraj_case icetraj_io_common icetraj::mesh
                 PRIVATE ${_json})
+icetraj_io_room(analysis TARGET io_analysis PUBLIC icetraj::kernel)
+target_include_directories(icetraj_io_analysis PRIVATE ${RANDOM123_INCLUDE_DIR})
 icetraj_io_room(campaign TARGET campaign PUBLIC icetraj_case icetraj_results icetraj::kernel
-                PRIVATE icetraj_outputs icetraj_flowfield icetraj_readers icetraj::mesh icetraj_io_common ${_json} yaml-cpp)
+                PRIVATE icetraj_io_analysis icetraj_outputs icetraj_flowfield icetraj_readers icetraj::mesh icetraj_io_common ${_json} yaml-cpp)
 target_include_directories(icetraj_campaign PRIVATE ${RANDOM123_INCLUDE_DIR})
 include(${CMAKE_CURRENT_SOURCE_DIR}/readers/optional_libraries.cmake)  # CGNS, zlib, LZ4, LZMA: readers, VTU writer
 

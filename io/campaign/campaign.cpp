@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "io/campaign/detail/analysis.hpp"
 #include "io/campaign/detail/campaign_run.hpp"
 #include "io/common/files.hpp"
 #include "kernel/error.hpp"
@@ -27,7 +28,7 @@ namespace detail {
 
 CampaignRun::CampaignRun(const Case& c_, const CampaignOptions& opt_, const CampaignPlan& plan_,
                          const CampaignSetup& setup_)
-    : c(c_), opt(opt_), plan(plan_), setup(setup_), design(plan.method, plan.seed, plan.n, plan.varied),
+    : c(c_), opt(opt_), plan(plan_), setup(setup_), design(campaignDesign(plan)),
       started(std::chrono::steady_clock::now()),
       frame(c.stop.plane ? std::optional<PlaneFrame>(makePlaneFrame(*c.stop.plane)) : std::nullopt),
       dims(c.model == kernel::Model::Dof3 ? 1 : 2), lanes{setup, design, frame, dims}, comm(opt.distributed),
@@ -147,6 +148,7 @@ CampaignResult runCampaign(const Case& c0, const CampaignOptions& opt) {
   const CampaignPlan plan = planCampaign(c, opt);
   // The load line once: rank 0 prints it (every rank loads the flowfield), --quiet none.
   const CampaignSetup setup(c, !opt.quiet && MpiEnvironment::launcherRank() == 0);
+  if (plan.subset) return runSubsetCampaign(c, opt, plan, setup);  // its levels, not one pass
   CampaignRun run(c, opt, plan, setup);
   prepareOutputFolder(run);
   resumeStopRule(run);

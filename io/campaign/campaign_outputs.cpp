@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "io/campaign/detail/analysis.hpp"
 #include "io/campaign/detail/campaign_run.hpp"
 #include "io/case/case_file.hpp"
 #include "io/common/files.hpp"
@@ -76,26 +77,25 @@ CampaignTally summarize(CampaignRun& run, const std::optional<ImpactTally>& impa
   info.stopped_early = res.stopped_early;
   info.checked_every = run.plan.chunk;
   info.impacts = impacts ? &*impacts : nullptr;
-  res.summary_json = summaryJson(run.c, caseToJson(run.c), tally, info);
+  res.summary_json = withSensitivity(run, summaryJson(run.c, caseToJson(run.c), tally, info));
   res.footprint = tally.footprint();
   return tally;
 }
 
-void runPlots(const CampaignRun& run) {
+}  // namespace
+
+void runPlots(const std::string& dir, bool quiet) {
   const std::string script = programBeside("icetraj-plot");
   if (script.empty()) {
     std::fprintf(stderr, "icetraj: warning: icetraj-plot not found next to the program; no plots\n");
     return;
   }
   // An argument list, not a shell command: the folder name is the user's (process.hpp).
-  const std::string& dir = run.c.output.dir;
-  const ChildExit child = runProgram(script, {"--", dir}, run.opt.quiet ? ChildStdout::Discard : ChildStdout::Inherit);
+  const ChildExit child = runProgram(script, {"--", dir}, quiet ? ChildStdout::Discard : ChildStdout::Inherit);
   if (!child.ok())
     std::fprintf(stderr, "icetraj: warning: plotting failed (%s %s: %s); the data files are complete\n", script.c_str(),
                  dir.c_str(), child.describe().c_str());
 }
-
-}  // namespace
 
 void writeOutputs(CampaignRun& run) {
   const CampaignResult& res = run.res;
@@ -110,7 +110,7 @@ void writeOutputs(CampaignRun& run) {
   writeTrajectories(dir, res.trajectories, run.c.model);
   writeFileAtomic(dir / "summary.json", res.summary_json);
   run.folder->finish(rows, res.stopped_early);
-  if (run.c.output.plots && run.opt.plots) runPlots(run);
+  if (run.c.output.plots && run.opt.plots) runPlots(run.c.output.dir, run.opt.quiet);
 }
 
 void summarizeInMemory(CampaignRun& run) { summarize(run, impactTally(run)); }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "io/campaign/detail/analysis.hpp"
 #include "kernel/error.hpp"
 
 namespace icetraj::io::detail {
@@ -62,6 +63,7 @@ CampaignPlan planCampaign(const Case& c, const CampaignOptions& opt) {
   p.seed = mc ? mc->seed : 0;
   p.varied = mc ? mc->vary.size() : 0;
   p.rule = stopRuleOf(c);
+  planAnalysis(c, opt, p);  // sensitivity, subset simulation (analysis_campaign.cpp)
   if (opt.resume && !opt.write_outputs) throw InputError("--resume needs the outputs of the run it completes");
   checkResultsFitInMemory(c, p);
   p.chunk = chunkSize(p.n);

@@ -261,7 +261,11 @@ SampleDesign::SampleDesign(SamplingMethod method, std::uint64_t seed, std::int64
   }
 }
 
+SampleDesign::SampleDesign(SamplingMethod method, std::int64_t samples, std::size_t parameters, Points points)
+    : method_(method), seed_(0), n_(samples), d_(parameters), points_(std::move(points)) {}
+
 double SampleDesign::uniform(std::int64_t sample, std::size_t parameter) const {
+  if (points_) return points_(sample, parameter);
   const double jitter = uniform01(seed_, static_cast<std::uint64_t>(sample), parameter);
   switch (method_) {
     case SamplingMethod::Random: return jitter;
@@ -279,7 +283,7 @@ double SampleDesign::uniform(std::int64_t sample, std::size_t parameter) const {
 }
 
 std::int64_t SampleDesign::stratum(std::int64_t sample, std::size_t parameter) const {
-  if (method_ == SamplingMethod::Lhs)
+  if (method_ == SamplingMethod::Lhs && !points_)
     return strata_[parameter * static_cast<std::size_t>(n_) + static_cast<std::size_t>(sample)];
   const auto s = static_cast<std::int64_t>(uniform(sample, parameter) * static_cast<double>(n_));
   return std::min(s, n_ - 1);

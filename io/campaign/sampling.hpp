@@ -14,6 +14,7 @@
 //   which keeps the net structure; the digits below 2^-32 come from uniform01(seed, i, j), as a
 //   full nested scramble would make them.
 #include <cstdint>
+#include <functional>
 #include <string_view>
 #include <vector>
 
@@ -67,6 +68,11 @@ class SampleDesign {
  public:
   /// Throws InputError when the method cannot serve that many samples or parameters.
   SampleDesign(SamplingMethod method, std::uint64_t seed, std::int64_t samples, std::size_t parameters);
+  /// The deviate of (sample, parameter) a function serves (a Saltelli design's rows, subset
+  /// simulation's points: io/campaign/analysis_campaign.cpp); it must be a pure function in (0, 1).
+  /// `method` is what it reports (the design its points come from).
+  using Points = std::function<double(std::int64_t sample, std::size_t parameter)>;
+  SampleDesign(SamplingMethod method, std::int64_t samples, std::size_t parameters, Points points);
 
   SamplingMethod method() const { return method_; }
   std::int64_t samples() const { return n_; }
@@ -84,6 +90,7 @@ class SampleDesign {
   std::size_t d_;
   std::vector<std::uint32_t> strata_;         // LHS: d_ rows of n_ strata
   std::vector<std::uint32_t> scramble_seed_;  // Sobol: one per dimension
+  Points points_;                             // set: every deviate comes from it
 };
 
 }  // namespace icetraj::io

@@ -171,6 +171,17 @@ struct StopWhenSpec {
   SourceLoc loc;
 };
 
+/// monte_carlo.subset: subset simulation (Au & Beck 2001) of the event "the crossing point lies
+/// in `target`" (and, with a criterion, "and the criterion holds").
+struct SubsetSpec {
+  double p0 = 0.1;                        // level probability, in (0, 0.5]
+  std::int64_t samples_per_level = 1000;  // N
+  int max_levels = 20;                    // levels, level 0 included
+  std::string target;                     // a targets[].name
+  std::string criterion;                  // a criterion of that target ("": the hit alone)
+  SourceLoc loc, target_loc, criterion_loc;
+};
+
 struct MonteCarloSpec {
   std::int64_t samples = 1;
   std::uint64_t seed = 1;
@@ -178,6 +189,11 @@ struct MonteCarloSpec {
   std::vector<VarySpec> vary;
   std::optional<DampingScaling> damping_scaling;
   std::optional<StopWhenSpec> stop_when;  // absent: run all samples
+  std::string method = "monte_carlo";     // monte_carlo | subset_simulation
+  SourceLoc method_loc;
+  std::string sensitivity;                // "" | "sobol": a Saltelli design of samples (d + 2) rows
+  SourceLoc sensitivity_loc;
+  std::optional<SubsetSpec> subset;       // method subset_simulation
 };
 
 struct OutputSpec {

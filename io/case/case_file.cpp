@@ -1097,9 +1097,81 @@ void parseVary(const Ctx& ctx, const Val& v, const Case& c, MonteCarloSpec& mc) 
   }
 }
 
+/// monte_carlo.subset (method subset_simulation): the event's target (and criterion) and the
+/// algorithm's sizes.
+SubsetSpec parseSubset(const Ctx& ctx, const Val& v, const Case& c) {
+  const MapView d(ctx, v);
+  d.allowOnly({"p0", "samples_per_level", "max_levels", "target", "criterion"});
+  SubsetSpec s;
+  s.loc = SourceLoc{ctx.file, v.key_line, 0};
+  const Val& tv = d.require("target", "the name of the target whose hit is the rare event");
+  s.target = readString(ctx, tv, "a target name");
+  s.target_loc = sourceOf(ctx, tv.path, tv.line);
+  std::vector<std::string_view> names;
+  for (const TargetSpec& t : c.targets) names.push_back(t.name);
+  if (std::find(names.begin(), names.end(), s.target) == names.end())
+    fail(ctx, tv.path, tv.line,
+         "no target is named \"" + s.target + "\"" +
+             (names.empty() ? std::string(" (the case has no targets)") : " (targets: " + join(names) + ")"));
+  if (const Val* q = d.find("criterion")) {
+    s.criterion = readString(ctx, *q, "a criterion name of the target");
+    s.criterion_loc = sourceOf(ctx, q->path, q->line);
+  }
+  if (const Val* q = d.find("p0")) {
+    s.p0 = readQuantity(ctx, *q, kNone);
+    const double levels = 1 / s.p0;
+    if (!(s.p0 > 0 && s.p0 <= 0.5) || std::abs(levels - std::round(levels)) > 1e-9)
+      fail(ctx, q->path, q->line, "must be in (0, 0.5] with 1/p0 a whole number (0.1, 0.2, 0.25, 0.5), got " + describe(q->node));
+  }
+  if (const Val* q = d.find("samples_per_level")) s.samples_per_level = readInt(ctx, *q, 2, std::int64_t{1} << 40);
+  const double seeds = double(s.samples_per_level) * s.p0;
+  if (std::abs(seeds - std::round(seeds)) > 1e-9 || seeds < 1) {
+    const Val* q = d.find("samples_per_level");
+    fail(ctx, q ? q->path : tv.path, q ? q->line : tv.line,
+         "samples_per_level times p0 must be a whole number >= 1, got " + std::to_string(s.samples_per_level) + " x " +
+             fmtNum(s.p0));
+  }
+  if (const Val* q = d.find("max_levels")) s.max_levels = static_cast<int>(readInt(ctx, *q, 1, 100));
+  return s;
+}
+
+/// monte_carlo.method, .sensitivity and .subset, and the combinations they refuse.
+void parseAnalysisKeys(const Ctx& ctx, const MapView& m, const Case& c, MonteCarloSpec& mc) {
+  if (const Val* p = m.find("method")) {
+    const std::string s = scalar(ctx, *p, "a method (monte_carlo | subset_simulation)");
+    if (s != "monte_carlo" && s != "subset_simulation")
+      fail(ctx, p->path, p->line, "unknown method \"" + s + "\" (valid: monte_carlo, subset_simulation)");
+    mc.method = s;
+    mc.method_loc = sourceOf(ctx, p->path, p->line);
+  }
+  if (const Val* p = m.find("sensitivity")) {
+    const std::string s = scalar(ctx, *p, "a sensitivity analysis (sobol)");
+    if (s != "sobol") fail(ctx, p->path, p->line, "unknown sensitivity \"" + s + "\" (valid: sobol)");
+    mc.sensitivity = s;
+    mc.sensitivity_loc = sourceOf(ctx, p->path, p->line);
+    if (mc.stop_when)
+      fail(ctx, p->path, p->line, "cannot be used with monte_carlo.stop_when (line " + std::to_string(mc.stop_when->loc.line) +
+                                      "): the design needs all its rows");
+  }
+  const Val* sub = m.find("subset");
+  if (sub) mc.subset = parseSubset(ctx, *sub, c);
+  if (mc.method == "subset_simulation") {
+    const Val* p = m.find("method");
+    if (!sub) fail(ctx, p->path, p->line, "subset_simulation needs monte_carlo.subset with a target (and optionally a criterion)");
+    if (!mc.sensitivity.empty())
+      fail(ctx, p->path, p->line, "subset_simulation cannot be used with monte_carlo.sensitivity (line " +
+                                      std::to_string(mc.sensitivity_loc.line) + ")");
+    if (mc.stop_when)
+      fail(ctx, p->path, p->line, "subset_simulation cannot be used with monte_carlo.stop_when (line " +
+                                      std::to_string(mc.stop_when->loc.line) + "): it stops when its last level is reached");
+  } else if (sub) {
+    fail(ctx, sub->path, sub->key_line, "needs monte_carlo.method: subset_simulation");
+  }
+}
+
 void parseMonteCarlo(const Ctx& ctx, const Val& v, Case& c) {
   const MapView m(ctx, v);
-  m.allowOnly({"samples", "seed", "sampling", "vary", "damping_scaling", "stop_when"});
+  m.allowOnly({"samples", "seed", "sampling", "vary", "damping_scaling", "stop_when", "method", "sensitivity", "subset"});
   MonteCarloSpec mc;
   if (const Val* p = m.find("samples")) mc.samples = readInt(ctx, *p, 1, std::int64_t{1} << 50);
   if (const Val* p = m.find("seed")) mc.seed = readUInt64(ctx, *p);
@@ -1142,6 +1214,7 @@ void parseMonteCarlo(const Ctx& ctx, const Val& v, Case& c) {
     if (const Val* q = d.find("min_samples")) sw.min_samples = readInt(ctx, *q, 0, std::int64_t{1} << 50);
     mc.stop_when = sw;
   }
+  parseAnalysisKeys(ctx, m, c, mc);
   c.monte_carlo = std::move(mc);
 }
 

@@ -234,6 +234,13 @@ Json monteCarloJson(const std::optional<MonteCarloSpec>& monte_carlo) {
     j["stop_when"]["ci_halfwidth"] = jsonNumber(mc.stop_when->ci_halfwidth);
     j["stop_when"]["min_samples"] = mc.stop_when->min_samples;
   }
+  // Only when used: the echo of the cases without them (and their campaign hash) stays as it was.
+  if (mc.method != "monte_carlo") j["method"] = mc.method;
+  if (!mc.sensitivity.empty()) j["sensitivity"] = mc.sensitivity;
+  if (mc.subset)
+    j["subset"] = {{"p0", jsonNumber(mc.subset->p0)},           {"samples_per_level", mc.subset->samples_per_level},
+                   {"max_levels", mc.subset->max_levels},       {"target", mc.subset->target},
+                   {"criterion", mc.subset->criterion}};
   return j;
 }
 

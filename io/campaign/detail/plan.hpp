@@ -35,6 +35,9 @@ struct CampaignPlan {
   std::string sampling;       // monte_carlo.sampling as written ("random" without monte_carlo)
   std::size_t varied = 0;     // monte_carlo.vary keys
   StopRule rule;
+  // monte_carlo.sensitivity: sobol: a Saltelli design of sobol_base rows, n = sobol_base (varied + 2)
+  std::int64_t sobol_base = 0;
+  bool subset = false;        // monte_carlo.method: subset_simulation (runSubsetCampaign)
   std::int64_t chunk = 256;   // samples per chunk (chunkSize(n))
   std::int64_t chunks = 1;
   /// One past the last sample of chunk q.
