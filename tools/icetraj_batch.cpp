@@ -49,6 +49,12 @@ void report(const icetraj::io::Case& c, const icetraj::io::CampaignResult& r, co
   if (r.stopped_early)
     std::printf("  stopped early at %lld of %lld samples: monte_carlo.stop_when met (95%% half-width %.4g)\n",
                 (long long)n, (long long)r.samples_requested, r.stop_ci_halfwidth);
+  if (r.subset)
+    std::printf("  subset simulation: P(%s) %.4g, CoV %.3f, %d levels, %lld trajectories (plain Monte Carlo needs %.3g "
+                "for that CoV); the counts above are level 0's\n",
+                r.subset->target.c_str(), r.subset->probability, r.subset->cov, r.subset->levels,
+                (long long)r.subset->trajectories,
+                r.subset->probability > 0 ? (1 - r.subset->probability) / (r.subset->probability * r.subset->cov * r.subset->cov) : 0.0);
   if (r.resumed_from > 0) std::printf("  resumed: %lld samples kept from the interrupted run\n", (long long)r.resumed_from);
   const std::int64_t ran = n - r.resumed_from;
   const int cores = r.threads * r.processes;

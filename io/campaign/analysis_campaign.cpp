@@ -40,7 +40,12 @@ void planAnalysis(const Case& c, const CampaignOptions& opt, CampaignPlan& plan)
     if (opt.resume)
       throw InputError("--resume: monte_carlo.method: subset_simulation does not resume; run the case again without "
                        "--resume (" + mc.method_loc.str() + ")");
-    plan.n = mc.subset->samples_per_level;
+    const SubsetSpec& s = *mc.subset;
+    const auto t = std::find_if(c.targets.begin(), c.targets.end(), [&](const TargetSpec& x) { return x.name == s.target; });
+    if (!s.criterion.empty() && !targetHasCriterion(c, static_cast<std::size_t>(t - c.targets.begin()), s.criterion))
+      throw InputError("monte_carlo.subset.criterion: target \"" + s.target + "\" has no criterion named \"" + s.criterion +
+                       "\" (" + s.criterion_loc.str() + ")");
+    plan.n = s.samples_per_level;
   }
 }
 
@@ -69,10 +74,10 @@ std::vector<std::string> designInputNames(const Case& c, const CampaignPlan& pla
 
 std::vector<NamedOutput> criterionIndicators(const Case&, const std::vector<SampleResult>&) { return {}; }
 
-double criterionMargin(const Case& c, std::size_t, const std::string& criterion, const SampleResult&) {
-  const SubsetSpec& s = *c.monte_carlo->subset;
-  throw InputError("monte_carlo.subset.criterion: no criterion is named \"" + criterion +
-                   "\" (this build has no damage criteria) (" + s.criterion_loc.str() + ")");
+bool targetHasCriterion(const Case&, std::size_t, const std::string&) { return false; }
+
+double criterionMargin(const Case&, std::size_t, const std::string& criterion, const SampleResult&) {
+  throw Error("criterionMargin: no criterion \"" + criterion + "\" (planAnalysis checks targetHasCriterion first)");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -69,6 +69,15 @@ struct CampaignResult {
   /// footprint.csv's histogram (none without a stop plane).
   std::string summary_json;
   std::optional<Footprint> footprint;
+  /// monte_carlo.method: subset_simulation (rank 0): the estimate (samples then holds level 0's
+  /// rows, plain Monte Carlo draws; samples.csv holds every trajectory).
+  struct SubsetEstimate {
+    std::string target;
+    double probability = 0, cov = 0;
+    int levels = 0;
+    std::int64_t trajectories = 0;
+  };
+  std::optional<SubsetEstimate> subset;
 };
 
 /// Everything built once per case (flowfield, tables, integrator), shared by all threads.

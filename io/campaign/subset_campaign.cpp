@@ -59,6 +59,10 @@ class SubsetLimitState {
   /// The batch integrated as one pass, g filled; its rows kept in evaluation order.
   void operator()(const SubsetBatch& b, std::vector<double>& g) {
     const auto first = static_cast<std::int64_t>(all_.size()), count = static_cast<std::int64_t>(b.count());
+    if (!opt_.quiet && b.level != last_level_)
+      std::fprintf(stderr, "icetraj: subset simulation level %d (%lld trajectories before it)\n", b.level,
+                   static_cast<long long>(first));
+    last_level_ = b.level;
     const std::size_t d = b.d;
     std::vector<double> u(b.z.size());
     // u = Phi(z), kept inside (0, 1): past z = 8.2 Phi rounds to 1, whose quantile is infinite.
@@ -83,11 +87,6 @@ class SubsetLimitState {
     for (std::size_t k = 0; k < b.count(); ++k) {
       g[k] = limitState(out[k]);
       all_.push_back({std::move(out[k]), b.level, b.chain[k], b.step[k], g[k]});
-    }
-    if (!opt_.quiet && b.level != last_level_) {
-      std::fprintf(stderr, "icetraj: subset simulation level %d (%lld trajectories so far)\n", b.level,
-                   static_cast<long long>(all_.size()));
-      last_level_ = b.level;
     }
   }
 
@@ -231,7 +230,9 @@ CampaignResult runSubsetCampaign(const Case& c, const CampaignOptions& opt, cons
     folder->finish(r.evaluations, false);
     if (c.output.plots && opt.plots) runPlots(c.output.dir, opt.quiet);
   }
-  for (Evaluated& e : limit.evaluated()) res.samples.push_back(std::move(e.row));
+  for (Evaluated& e : limit.evaluated())
+    if (e.level == 0) res.samples.push_back(std::move(e.row));
+  res.subset = CampaignResult::SubsetEstimate{spec.target, r.probability, r.cov, static_cast<int>(r.levels.size()), r.evaluations};
   return res;
 }
 

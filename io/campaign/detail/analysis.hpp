@@ -4,9 +4,9 @@
 // monte_carlo.method: subset_simulation (levels of lane-engine passes). The estimators are
 // io/analysis/'s; this is how a campaign feeds them.
 //
-// Hooks for the damage criteria (targets[].criteria): criterionIndicators (one more Sobol output
-// per criterion) and criterionMargin (the subset limit state's margin); see
-// analysis_campaign.cpp.
+// Hooks for the damage criteria (targets[].criteria), in analysis_campaign.cpp: criterionIndicators
+// (one more Sobol output per criterion), targetHasCriterion (monte_carlo.subset.criterion's check)
+// and criterionMargin (the subset limit state's margin).
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,9 +52,12 @@ struct NamedOutput {
 };
 std::vector<NamedOutput> criterionIndicators(const Case& c, const std::vector<SampleResult>& rows);
 
+/// HOOK (damage criteria): whether target `target` has a criterion of that name (false until the
+/// criteria land: planAnalysis refuses monte_carlo.subset.criterion then).
+bool targetHasCriterion(const Case& c, std::size_t target, const std::string& criterion);
+
 /// HOOK (damage criteria): the signed margin of criterion `criterion` of target `target` for a
 /// result, <= 0 when it holds, scaled to order 1 (e.g. 1 - E/E_min for "kinetic_energy >= E_min").
-/// Throws InputError naming monte_carlo.subset.criterion until the criteria land.
 double criterionMargin(const Case& c, std::size_t target, const std::string& criterion, const SampleResult& r);
 
 /// Runs icetraj-plot on an output folder (a warning when it fails; campaign_outputs.cpp).
