@@ -89,3 +89,36 @@ add_test(NAME mpi_resume_np2
 # (A pass expression makes ctest ignore the exit code: cmp's complaints fail it.)
 set_tests_properties(mpi_resume_np2 PROPERTIES LABELS mpi TIMEOUT 300 FIXTURES_REQUIRED mpi_square RUN_SERIAL TRUE
                      PASS_REGULAR_EXPRESSION "resumed: 1000 samples kept" FAIL_REGULAR_EXPRESSION "differ;EOF on;error")
+
+# The analyses: a Sobol design (monte_carlo.sensitivity) and a subset simulation
+# (monte_carlo.method: subset_simulation) write the same rows as one process and as 2 ranks.
+set(_sobol ${_icetraj_root}/cases/uniform_2d_square_sobol.yaml)
+icetraj_mpi_run(sobol_np1 0 ${_sobol} mpi_sobol --samples 512 --threads 2 --quiet --no-plots)
+icetraj_mpi_run(sobol_np2 2 ${_sobol} mpi_sobol --samples 512 --threads 1 --quiet --no-plots)
+icetraj_mpi_compare(sobol_np1_np2 sobol_np1 sobol_np2 mpi_sobol samples.csv footprint.csv checkpoint.json)
+file(WRITE ${_mpi_out}/subset_case.yaml "schema: 1
+name: MPI test, vacuum flight onto a far strip, subset simulation
+units: si
+model: 3dof
+flowfield: {type: uniform, velocity: [0, 0, 0]}
+gravity: [0, 0, 0]
+fragment: {shape: square_plate, length: 0.1, thickness: 0.01}
+aero: {model: none}
+release: {position: [0, 0, 0], velocity: [20, 0, 0]}
+integration: {dt: 2e-3, t_max: 2}
+stop: {plane: {axis: x, at: 10}}
+targets:
+  - name: strip
+    circle: {center: [10, 12.5, 0], diameter: 20}
+monte_carlo:
+  seed: 3
+  method: subset_simulation
+  subset: {target: strip, samples_per_level: 500}
+  vary:
+    release.position[1]: {normal: [0, 0.5]}
+    release.velocity[1]: {normal: [0, 1]}
+output: {trajectories: 0, plots: false}
+")
+icetraj_mpi_run(subset_np1 0 ${_mpi_out}/subset_case.yaml mpi_subset --threads 2 --quiet --no-plots)
+icetraj_mpi_run(subset_np2 2 ${_mpi_out}/subset_case.yaml mpi_subset --threads 1 --quiet --no-plots)
+icetraj_mpi_compare(subset_np1_np2 subset_np1 subset_np2 mpi_subset samples.csv footprint.csv)

@@ -5,7 +5,7 @@
 #include <numeric>
 #include <string>
 
-#include "io/analysis/philox_stream.hpp"
+#include "io/analysis/detail/philox_stream.hpp"
 #include "kernel/error.hpp"
 
 namespace icetraj::io {

@@ -37,6 +37,9 @@ void planAnalysis(const Case& c, const CampaignOptions& opt, CampaignPlan& plan)
     if (plan.varied < 1)
       throw InputError("monte_carlo.method: subset_simulation needs at least 1 varied input (monte_carlo.vary), this "
                        "case has none (" + mc.method_loc.str() + ")");
+    if (!c.stop.plane)
+      throw InputError("monte_carlo.method: subset_simulation needs stop.plane (the target lies on it) (" +
+                       mc.method_loc.str() + ")");
     if (opt.resume)
       throw InputError("--resume: monte_carlo.method: subset_simulation does not resume; run the case again without "
                        "--resume (" + mc.method_loc.str() + ")");

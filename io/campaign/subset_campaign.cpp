@@ -47,9 +47,7 @@ class SubsetLimitState {
       : c_(c), opt_(opt), setup_(setup), spec_(*c.monte_carlo->subset),
         frame_(c.stop.plane ? std::optional<PlaneFrame>(makePlaneFrame(*c.stop.plane)) : std::nullopt),
         dims_(c.model == kernel::Model::Dof3 ? 1 : 2) {
-    if (!frame_)
-      throw InputError("monte_carlo.method: subset_simulation needs stop.plane (the target lies on it) (" +
-                       c.monte_carlo->method_loc.str() + ")");
+    ICETRAJ_CHECK(frame_.has_value(), "subset simulation without a stop plane (planAnalysis refuses it)");
     const auto it = std::find_if(c.targets.begin(), c.targets.end(), [&](const TargetSpec& t) { return t.name == spec_.target; });
     target_ = static_cast<std::size_t>(it - c.targets.begin());
     scale_ = targetScale(c.targets[target_], *frame_, dims_);

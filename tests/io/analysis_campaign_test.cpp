@@ -1,7 +1,8 @@
 // The analyses run as campaigns (io/campaign/analysis_campaign.cpp, subset_campaign.cpp):
 // monte_carlo.sensitivity: sobol on a case whose crossing point is linear in its inputs (its
 // indices are the variance shares), and monte_carlo.method: subset_simulation against plain
-// Monte Carlo where the latter is affordable (P about 3e-3), in uniform air.
+// Monte Carlo where the latter is affordable (P about 3e-3), in uniform air, and against the
+// analytic tail of a vacuum flight with normal inputs.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -148,6 +149,47 @@ TEST(SubsetCampaign, SameResultWhateverThreadsAndBatchSize) {
   const CampaignResult y = runCampaign(parseCase(rareCase(method), "ss.yaml"), b);
   EXPECT_EQ(x.subset->probability, y.subset->probability);
   EXPECT_EQ(Json::parse(x.summary_json).at("subset_simulation"), Json::parse(y.summary_json).at("subset_simulation"));
+}
+
+// Vacuum, no gravity, normal inputs: y at the plane is y0 + vy T with T = 0.5 s, y0 ~ N(0, 0.5 m)
+// and vy ~ N(0, 1 m/s), so y ~ N(0, sqrt(0.5) m) and P(y >= 2.5 m) = Phi(-2.5 / sqrt(0.5)) =
+// 2.03e-4: the inverse-CDF mapping and the target distance through the whole campaign.
+TEST(SubsetCampaign, VacuumFlightGivesTheNormalTail) {
+  const double exact = 0.5 * std::erfc(2.5 / std::sqrt(0.5) / std::sqrt(2.0));
+  constexpr int kSeeds = 8;
+  double sum = 0, sum2 = 0, cov = 0;
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    const std::string text = R"(schema: 1
+model: 3dof
+flowfield: {type: uniform, velocity: [0, 0, 0]}
+gravity: [0, 0, 0]
+fragment: {shape: square_plate, length: 0.1 m, thickness: 0.01 m}
+aero: {model: none}
+release: {position: [0, 0, 0], velocity: [20 m/s, 0, 0]}
+integration: {dt: 2e-3 s, t_max: 2 s}
+stop: {plane: {axis: x, at: 10 m}}
+targets:
+  - name: strip
+    circle: {center: [10 m, 12.5 m, 0], diameter: 20 m}
+monte_carlo:
+  seed: )" + std::to_string(seed) + R"(
+  method: subset_simulation
+  subset: {target: strip, samples_per_level: 1000}
+  vary:
+    release.position[1]: {normal: [0 m, 0.5 m]}
+    release.velocity[1]: {normal: [0 m/s, 1 m/s]}
+output: {trajectories: 0}
+)";
+    const CampaignResult r = runCampaign(parseCase(text, "vacuum.yaml"), inMemory());
+    ASSERT_TRUE(r.subset);
+    sum += r.subset->probability;
+    sum2 += r.subset->probability * r.subset->probability;
+    cov += r.subset->cov / kSeeds;
+  }
+  const double mean = sum / kSeeds, sd = std::sqrt((sum2 - kSeeds * mean * mean) / (kSeeds - 1));
+  std::printf("vacuum: P %.4g, mean of %d seeds %.4g, observed CoV %.3f, reported %.3f\n", exact, kSeeds, mean, sd / mean, cov);
+  EXPECT_NEAR(mean / exact, 1, 3 * cov / std::sqrt(double(kSeeds)) + 0.05);
+  EXPECT_LT(sd / mean, 2.5 * cov);
 }
 
 }  // namespace

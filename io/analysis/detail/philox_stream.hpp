@@ -1,5 +1,5 @@
 #pragma once
-// The analysis estimators' random numbers (private to io/analysis/): Philox4x64 keyed by
+// The analysis estimators' random numbers (private to io/analysis/; not installed): Philox4x64 keyed by
 // (seed, stream), counted by what the number is for, so that a result depends on the seed only.
 #include <Random123/philox.h>
 
