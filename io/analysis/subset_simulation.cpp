@@ -171,8 +171,8 @@ SubsetResult subsetSimulation(std::size_t d, const SubsetOptions& opt, const Lim
     // The threshold between the nc-th and the next best point; the last level's is 0.
     const double gq = pop.g[order[nc - 1]], gn = pop.g[order[nc]];
     if (!std::isfinite(gq))
-      throw Error("subset simulation: at level " + std::to_string(level) + " fewer than N p0 = " + std::to_string(nc) +
-                  " points have a finite limit state");
+      throw SubsetUnreachable("at level " + std::to_string(level) + " fewer than N p0 = " + std::to_string(nc) + " of " +
+                              std::to_string(n) + " points have a finite limit state");
     const bool last = gq <= 0 || level + 1 >= opt.max_levels;
     stats.threshold = last ? 0 : (std::isfinite(gn) ? 0.5 * (gq + gn) : gq);
     std::size_t inside = 0;

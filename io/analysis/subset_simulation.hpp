@@ -13,6 +13,8 @@
 #include <functional>
 #include <vector>
 
+#include "kernel/error.hpp"
+
 namespace icetraj::io {
 
 struct SubsetOptions {
@@ -56,12 +58,18 @@ struct SubsetResult {
   bool reached = false;    // a threshold reached 0 within max_levels (else P is an upper level's bound)
 };
 
+/// Thrown when a level has fewer than N p0 points with a finite limit state (its threshold would
+/// be infinite): the event cannot be approached from there.
+class SubsetUnreachable : public Error {
+ public:
+  using Error::Error;
+};
+
 /**
  * Runs subset simulation in d dimensions. Every random number comes from Philox keyed by
  * (seed, level, chain, step, dimension), and the chains of a level are advanced in lockstep, one
- * batch per step: the result depends on the seed only. Throws icetraj::Error when a level has
- * fewer than N p0 points with finite g (the threshold would be infinite) and InputError for
- * options out of range.
+ * batch per step: the result depends on the seed only. Throws SubsetUnreachable when a level has
+ * fewer than N p0 points with finite g, and InputError for options out of range.
  */
 SubsetResult subsetSimulation(std::size_t d, const SubsetOptions& opt, const LimitStateBatch& g);
 

@@ -202,7 +202,14 @@ CampaignResult runSubsetCampaign(const Case& c, const CampaignOptions& opt, cons
   so.max_levels = spec.max_levels;
   so.seed = plan.seed;
   SubsetLimitState limit(c, opt, setup);
-  const SubsetResult r = subsetSimulation(plan.varied, so, [&](const SubsetBatch& b, std::vector<double>& g) { limit(b, g); });
+  SubsetResult r;
+  try {
+    r = subsetSimulation(plan.varied, so, [&](const SubsetBatch& b, std::vector<double>& g) { limit(b, g); });
+  } catch (const SubsetUnreachable& e) {
+    throw InputError("monte_carlo.subset: " + std::string(e.what()) + ": too few trajectories cross the stop plane " +
+                     "(the others, impacts or t_max, are infinitely far from the target); check stop.plane and " +
+                     "integration.t_max, or raise samples_per_level (" + spec.loc.str() + ")");
+  }
   // summary.json's tallies (counts, targets, footprint) are level 0's: plain Monte Carlo draws.
   CampaignTally tally(c.targets, footprintOf(c, *limit.frame()));
   for (const Evaluated& e : limit.evaluated())

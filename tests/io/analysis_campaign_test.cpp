@@ -141,6 +141,18 @@ TEST(SubsetCampaign, AgreesWithPlainMonteCarloWithinTheirIntervals) {
   }
 }
 
+TEST(SubsetCampaign, ALevelThatCannotReachThePlaneIsAnErrorNamingTheKey) {
+  std::string text = rareCase("  method: subset_simulation\n  subset: {target: inlet, samples_per_level: 100}");
+  text.replace(text.find("t_max: 5 s"), 10, "t_max: 0.05 s");  // every trajectory times out before the plane
+  try {
+    runCampaign(parseCase(text, "never.yaml"), inMemory());
+    FAIL() << "not refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("monte_carlo.subset: at level 0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("never.yaml:18"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SubsetCampaign, SameResultWhateverThreadsAndBatchSize) {
   const std::string method = "  method: subset_simulation\n  subset: {target: inlet, samples_per_level: 200}";
   CampaignOptions a = inMemory(1), b = inMemory(2);

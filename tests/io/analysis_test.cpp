@@ -180,7 +180,7 @@ TEST(SubsetSimulation, RefusesBadOptionsAndInfiniteThresholds) {
   EXPECT_THROW(subsetSimulation(2, opt, linearLimitState(3)), InputError);
   opt.p0 = 0.1;
   const LimitStateBatch never = [](const SubsetBatch& b, std::vector<double>& g) { g.assign(b.count(), INFINITY); };
-  EXPECT_THROW(subsetSimulation(2, opt, never), Error);
+  EXPECT_THROW(subsetSimulation(2, opt, never), SubsetUnreachable);
 }
 
 }  // namespace
