@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "io/results/criteria_eval.hpp"
+#include "io/campaign/detail/analysis.hpp"
 #include "kernel/error.hpp"
 
 namespace icetraj::io::detail {
@@ -76,6 +77,7 @@ CampaignPlan planCampaign(const Case& c, const CampaignOptions& opt) {
   // The release region's deviates are design dimensions after the varied keys' (campaign_setup.cpp).
   p.varied = (mc ? mc->vary.size() : 0) + (c.release.region ? regionDimensions(*c.release.region) : 0);
   p.rule = stopRuleOf(c);
+  planAnalysis(c, opt, p);  // sensitivity, subset simulation (analysis_campaign.cpp)
   if (opt.resume && !opt.write_outputs) throw InputError("--resume needs the outputs of the run it completes");
   checkResultsFitInMemory(c, p);
   p.chunk = chunkSize(p.n);
