@@ -56,7 +56,8 @@ void report(const icetraj::io::Case& c, const icetraj::io::CampaignResult& r, co
                 (long long)r.subset->trajectories,
                 r.subset->probability > 0 ? (1 - r.subset->probability) / (r.subset->probability * r.subset->cov * r.subset->cov) : 0.0);
   if (r.resumed_from > 0) std::printf("  resumed: %lld samples kept from the interrupted run\n", (long long)r.resumed_from);
-  const std::int64_t ran = n - r.resumed_from;
+  // (subset simulation: every level's trajectories, of which the resume kept the first)
+  const std::int64_t ran = (r.subset ? r.subset->trajectories : n) - r.resumed_from;
   const int cores = r.threads * r.processes;
   std::printf("  %.3f s wall, %d threads x %d processes, %.0f samples/s, %.1f ns per particle-step; outputs in %s\n",
               r.wall_time_s, r.threads, r.processes, r.wall_time_s > 0 ? double(ran) / r.wall_time_s : 0.0,

@@ -22,7 +22,7 @@ constexpr int kBootstrap = 500;  // resamples for the indices' 95% intervals
 
 }  // namespace
 
-void planAnalysis(const Case& c, const CampaignOptions& opt, CampaignPlan& plan) {
+void planAnalysis(const Case& c, const CampaignOptions& /*opt*/, CampaignPlan& plan) {
   if (!c.monte_carlo) return;
   const MonteCarloSpec& mc = *c.monte_carlo;
   if (mc.sensitivity == "sobol") {
@@ -41,9 +41,6 @@ void planAnalysis(const Case& c, const CampaignOptions& opt, CampaignPlan& plan)
     if (!c.stop.plane)
       throw InputError("monte_carlo.method: subset_simulation needs stop.plane (the target lies on it) (" +
                        mc.method_loc.str() + ")");
-    if (opt.resume)
-      throw InputError("--resume: monte_carlo.method: subset_simulation does not resume; run the case again without "
-                       "--resume (" + mc.method_loc.str() + ")");
     const SubsetSpec& s = *mc.subset;
     const auto t = std::find_if(c.targets.begin(), c.targets.end(), [&](const TargetSpec& x) { return x.name == s.target; });
     if (!s.criterion.empty() && !targetHasCriterion(c, static_cast<std::size_t>(t - c.targets.begin()), s.criterion))

@@ -50,6 +50,12 @@ OutputFolder::OutputFolder(const Case& c, const CampaignOptions& opt, const Camp
   ck_.sampling = plan.sampling;
 }
 
+OutputFolder::OutputFolder(const Case& c, const CampaignOptions& opt, const CampaignPlan& plan,
+                           std::vector<std::string> extra_columns)
+    : OutputFolder(c, opt, plan) {
+  extra_columns_ = std::move(extra_columns);
+}
+
 std::int64_t OutputFolder::prepare(std::vector<SampleResult>& samples) {
   std::error_code ec;
   fs::create_directories(dir_, ec);
@@ -99,17 +105,20 @@ bool OutputFolder::checkResume() {
 
 std::int64_t OutputFolder::keepRows(std::vector<SampleResult>& samples) {
   removeStaleTemporaries(dir_);
-  writer_.emplace(case_, SamplesCsvWriter::Mode::Resume);
+  writer_.emplace(case_, SamplesCsvWriter::Mode::Resume, extra_columns_);
   std::vector<std::string> varied_keys, target_names;
   if (case_.monte_carlo)
     for (const auto& v : case_.monte_carlo->vary) varied_keys.push_back(v.key);
   for (const auto& t : case_.targets) target_names.push_back(t.name);
   std::vector<SampleResult> rows = readSamplesCsv(csv_path_, varied_keys, target_names, criterionColumnNames(case_.targets),
-                                                    regionColumnNames(case_.release.region));
+                                                    regionColumnNames(case_.release.region), extra_columns_,
+                                                    extra_columns_.empty() ? nullptr : &kept_extra_);
   const auto kept = static_cast<std::int64_t>(rows.size());
-  if (kept != writer_->rows() || kept > ck_.samples_requested)
+  const bool open_ended = !extra_columns_.empty();  // (as many rows as the run makes)
+  if (kept != writer_->rows() || (kept > ck_.samples_requested && !open_ended))
     throw Error("cannot resume " + dir_.string() + ": samples.csv has " + std::to_string(writer_->rows()) +
                 " rows, more than the campaign's " + std::to_string(ck_.samples_requested) + " samples or unreadable");
+  if (open_ended) samples.resize(rows.size());
   std::move(rows.begin(), rows.end(), samples.begin());
   checkpoint(kept, false);
   return kept;
@@ -144,7 +153,7 @@ void OutputFolder::startOver() {
   // an old one that --resume checks), never a new samples.csv that --resume must refuse.
   ck_.samples_done = 0;
   writeCheckpoint();
-  writer_.emplace(case_);
+  writer_.emplace(case_, SamplesCsvWriter::Mode::Truncate, extra_columns_);
 }
 
 void OutputFolder::checkpoint(std::int64_t samples_done, bool stopped_early) {

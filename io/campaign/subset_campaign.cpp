@@ -7,13 +7,16 @@
 //
 // Rank 0 runs every level (under mpirun the other ranks have nothing to do); the batches are
 // ordered by the algorithm, each trajectory's inputs depend on its point only, so the result is the
-// same for any thread count and batch size.
+// same for any thread count and batch size. samples.csv and checkpoint.json follow each batch, and
+// --resume replays the algorithm, taking the trajectories samples.csv kept from it.
 #include <omp.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <span>
 #include <filesystem>
 #include <limits>
 
@@ -32,21 +35,38 @@ namespace icetraj::io::detail {
 
 namespace {
 
-/// One evaluated trajectory: its row, and where the algorithm made it.
-struct Evaluated {
-  SampleResult row;
+/// Where the algorithm made a trajectory, and its limit state: samples.csv's further columns.
+struct Made {
   int level = 0;
   std::int64_t chain = 0, step = 0;
   double g = 0;
 };
 
-/// What the limit state of a subset campaign needs, and every trajectory it integrated.
+/// samples.csv's columns after `reason`: level, chain, step and limit_state (m, or the combined
+/// margin with a criterion; inf when it never crossed).
+const std::vector<std::string> kSubsetColumns{"level", "chain", "step", "limit_state"};
+
+/// A row's fields of kSubsetColumns, each after its comma.
+std::string subsetFields(const Made& m) {
+  char text[96];
+  std::snprintf(text, sizeof text, ",%d,%lld,%lld,%.17g", m.level, static_cast<long long>(m.chain),
+                static_cast<long long>(m.step), m.g);
+  return text;
+}
+
+/// What a subset campaign's limit state needs, and every trajectory it integrated, in evaluation
+/// order. With an output folder each batch's rows go to samples.csv as it is done, then the
+/// checkpoint; a resume replays the algorithm, whose batches come in the same order with the same
+/// points (Philox streams keyed by seed, level, chain, step, input), and takes the trajectories of
+/// the rows samples.csv kept instead of integrating them again.
 class SubsetLimitState {
  public:
-  SubsetLimitState(const Case& c, const CampaignOptions& opt, const CampaignSetup& setup)
+  SubsetLimitState(const Case& c, const CampaignOptions& opt, const CampaignSetup& setup, OutputFolder* folder,
+                   std::vector<SampleResult> kept)
       : c_(c), opt_(opt), setup_(setup), spec_(*c.monte_carlo->subset),
         frame_(c.stop.plane ? std::optional<PlaneFrame>(makePlaneFrame(*c.stop.plane)) : std::nullopt),
-        dims_(c.model == kernel::Model::Dof3 ? 1 : 2) {
+        dims_(c.model == kernel::Model::Dof3 ? 1 : 2), folder_(folder), kept_(std::move(kept)),
+        threads_(omp_get_max_threads()) {  // (what a pass gets, also when a resume leaves none to run)
     ICETRAJ_CHECK(frame_.has_value(), "subset simulation without a stop plane (planAnalysis refuses it)");
     const auto it = std::find_if(c.targets.begin(), c.targets.end(), [&](const TargetSpec& t) { return t.name == spec_.target; });
     target_ = static_cast<std::size_t>(it - c.targets.begin());
@@ -54,46 +74,92 @@ class SubsetLimitState {
     budget_.where = where(c);
   }
 
-  /// The batch integrated as one pass, g filled; its rows kept in evaluation order.
+  /// The batch's g: its kept rows replayed, the others integrated as one pass and written.
   void operator()(const SubsetBatch& b, std::vector<double>& g) {
-    const auto first = static_cast<std::int64_t>(all_.size()), count = static_cast<std::int64_t>(b.count());
+    const std::size_t first = rows_.size(), count = b.count();
     if (!opt_.quiet && b.level != last_level_)
-      std::fprintf(stderr, "icetraj: subset simulation level %d (%lld trajectories before it)\n", b.level,
-                   static_cast<long long>(first));
+      std::fprintf(stderr, "icetraj: subset simulation level %d (%zu trajectories before it)\n", b.level, first);
     last_level_ = b.level;
+    const std::size_t replayed = std::min(count, kept_.size() > first ? kept_.size() - first : 0);
+    for (std::size_t k = 0; k < replayed; ++k) replay(b, k);
+    if (replayed < count) integrate(b, replayed);
+    g.assign(count, 0);
+    for (std::size_t k = 0; k < count; ++k) g[k] = made_[first + k].g;
+    if (folder_ && replayed < count) record(first + replayed);
+  }
+
+  /// Throws when samples.csv kept more rows than the algorithm made (another run's, or edited).
+  void checkEveryKeptRowReplayed() const {
+    if (kept_.size() > rows_.size())
+      throw Error("cannot resume " + c_.output.dir + ": samples.csv has " + std::to_string(kept_.size()) +
+                  " rows, this subset simulation makes " + std::to_string(rows_.size()) + "; run without --resume to start over");
+  }
+
+  std::vector<SampleResult>& rows() { return rows_; }
+  const std::vector<Made>& made() const { return made_; }
+  std::int64_t kept() const { return static_cast<std::int64_t>(kept_.size()); }
+  const std::optional<PlaneFrame>& frame() const { return frame_; }
+  std::int64_t steps() const { return steps_; }
+  int threads() const { return threads_; }
+
+ private:
+  /// Batch point k from the kept row of its evaluation index: it must have been made where the
+  /// replay makes it.
+  void replay(const SubsetBatch& b, std::size_t k) {
+    const std::size_t i = rows_.size();
+    const std::vector<std::string>& f = folder_->keptExtra()[i];
+    Made m{b.level, b.chain[k], b.step[k], 0};
+    char* end = nullptr;
+    m.g = std::strtod(f[3].c_str(), &end);
+    if (f[0] != std::to_string(m.level) || f[1] != std::to_string(m.chain) || f[2] != std::to_string(m.step) || end == f[3].c_str() || *end)
+      throw Error("cannot resume " + c_.output.dir + ": samples.csv row " + std::to_string(i) + " says level " + f[0] + ", chain " +
+                  f[1] + ", step " + f[2] + ", limit_state " + f[3] + "; the replay is at level " + std::to_string(m.level) +
+                  ", chain " + std::to_string(m.chain) + ", step " + std::to_string(m.step) + "; run without --resume to start over");
+    rows_.push_back(std::move(kept_[i]));
+    made_.push_back(m);
+  }
+
+  /// Batch points [from, count) integrated as one lane-engine pass; rows and g appended.
+  void integrate(const SubsetBatch& b, std::size_t from) {
+    const auto first = static_cast<std::int64_t>(rows_.size()) - static_cast<std::int64_t>(from);
+    const auto count = static_cast<std::int64_t>(b.count()), todo = count - static_cast<std::int64_t>(from);
     const std::size_t d = b.d;
     std::vector<double> u(b.z.size());
     // u = Phi(z), kept inside (0, 1): past z = 8.2 Phi rounds to 1, whose quantile is infinite.
     for (std::size_t k = 0; k < u.size(); ++k) u[k] = std::clamp(normalCdf(b.z[k]), 0x1.0p-1000, 1.0 - 0x1.0p-53);
     const SampleDesign points(SamplingMethod::Random, first + count, d,
                               [&u, first, d](std::int64_t s, std::size_t j) { return u[static_cast<std::size_t>(s - first) * d + j]; });
-    std::vector<SampleResult> out(static_cast<std::size_t>(count));
+    std::vector<SampleResult> out(static_cast<std::size_t>(todo));
+    const std::int64_t at = first + static_cast<std::int64_t>(from);
     const std::atomic<std::int64_t> no_limit{std::numeric_limits<std::int64_t>::max()};
     LaneJob job;
-    job.count = count;
-    job.sample_at = [first](std::int64_t pos) { return first + pos; };
+    job.count = todo;
+    job.sample_at = [at](std::int64_t pos) { return at + pos; };
     job.record = [](std::int64_t) { return false; };
-    job.finished = [&](std::int64_t i, SampleResult&& r) { out[static_cast<std::size_t>(i - first)] = std::move(r); };
+    job.finished = [&](std::int64_t i, SampleResult&& r) { out[static_cast<std::size_t>(i - at)] = std::move(r); };
     job.after_finish = [] {};
     job.limit = &no_limit;
     job.trajectory_budget = &budget_;
     const LaneSetup lanes{setup_, points, frame_, dims_};
-    const LaneStats st = runLanes(lanes, std::max<std::size_t>(1, std::min<std::size_t>(opt_.batch_size, b.count())), no_trajectories_, job);
+    const auto batch = std::max<std::size_t>(1, std::min<std::size_t>(opt_.batch_size, static_cast<std::size_t>(todo)));
+    const LaneStats st = runLanes(lanes, batch, no_trajectories_, job);
     steps_ += st.steps;
     threads_ = st.threads;
-    g.resize(b.count());
-    for (std::size_t k = 0; k < b.count(); ++k) {
-      g[k] = limitState(out[k]);
-      all_.push_back({std::move(out[k]), b.level, b.chain[k], b.step[k], g[k]});
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      const std::size_t p = from + k;
+      made_.push_back({b.level, b.chain[p], b.step[p], limitState(out[k])});
+      rows_.push_back(std::move(out[k]));
     }
   }
 
-  std::vector<Evaluated>& evaluated() { return all_; }
-  const std::optional<PlaneFrame>& frame() const { return frame_; }
-  std::int64_t steps() const { return steps_; }
-  int threads() const { return threads_; }
+  /// Rows [from, end) to samples.csv, then the checkpoint that counts them.
+  void record(std::size_t from) {
+    std::vector<std::string> fields;
+    for (std::size_t i = from; i < made_.size(); ++i) fields.push_back(subsetFields(made_[i]));
+    folder_->append(std::span<const SampleResult>(rows_).subspan(from), fields);
+    folder_->checkpoint(static_cast<std::int64_t>(rows_.size()), false);
+  }
 
- private:
   /// g <= 0: the trajectory crosses the plane in the target (and meets the criterion). One that
   /// never reaches the plane (an impact, t_max, a failure) is infinitely far: +inf.
   double limitState(const SampleResult& r) const {
@@ -109,31 +175,18 @@ class SubsetLimitState {
   const SubsetSpec& spec_;
   const std::optional<PlaneFrame> frame_;
   const int dims_;
+  OutputFolder* folder_;            // none: no outputs
+  std::vector<SampleResult> kept_;  // the rows a resume kept (moved into rows_ as replayed)
   std::size_t target_ = 0;
   double scale_ = 1;
   TrajectoryBudget budget_;
   std::vector<Trajectory> no_trajectories_;
-  std::vector<Evaluated> all_;
+  std::vector<SampleResult> rows_;
+  std::vector<Made> made_;
   std::int64_t steps_ = 0;
-  int threads_ = 1;
+  int threads_;
   int last_level_ = -1;
 };
-
-/// samples.csv: every trajectory in evaluation order, the usual columns and then level, chain,
-/// step and limit_state (m, or the combined margin with a criterion; inf when it never crossed).
-std::string samplesText(const Case& c, const std::vector<Evaluated>& all) {
-  std::vector<std::string> keys, names;
-  for (const VarySpec& v : c.monte_carlo->vary) keys.push_back(v.key);
-  for (const TargetSpec& t : c.targets) names.push_back(t.name);
-  std::string text = samplesCsvHeader(keys, names) + ",level,chain,step,limit_state\n";
-  char extra[96];
-  for (const Evaluated& e : all) {
-    std::snprintf(extra, sizeof extra, ",%d,%lld,%lld,%.17g", e.level, static_cast<long long>(e.chain),
-                  static_cast<long long>(e.step), e.g);
-    text += samplesCsvRow(e.row) + extra + "\n";
-  }
-  return text;
-}
 
 /// The footprint histogram of output.footprint_bins (the first repeated, or 0.25 ft), as the
 /// ordinary campaign's.
@@ -178,6 +231,47 @@ Json subsetJson(const SubsetSpec& s, const SubsetResult& r) {
 
 }  // namespace
 
+namespace {
+
+/// The levels of Au & Beck's algorithm, each batch through the limit state.
+SubsetResult runLevels(const Case& c, const CampaignPlan& plan, SubsetLimitState& limit) {
+  const SubsetSpec& spec = *c.monte_carlo->subset;
+  SubsetOptions so;
+  so.p0 = spec.p0;
+  so.samples_per_level = spec.samples_per_level;
+  so.max_levels = spec.max_levels;
+  so.seed = plan.seed;
+  try {
+    SubsetResult r = subsetSimulation(plan.varied, so, [&](const SubsetBatch& b, std::vector<double>& g) { limit(b, g); });
+    limit.checkEveryKeptRowReplayed();
+    return r;
+  } catch (const SubsetUnreachable& e) {
+    throw InputError("monte_carlo.subset: " + std::string(e.what()) + ": too few trajectories cross the stop plane " +
+                     "(the others, impacts or t_max, are infinitely far from the target); check stop.plane and " +
+                     "integration.t_max, or raise samples_per_level (" + spec.loc.str() + ")");
+  }
+}
+
+/// summary.json (its tallies are level 0's: plain Monte Carlo draws) and the footprint in res.
+void summarize(const Case& c, const CampaignPlan& plan, SubsetLimitState& limit, const SubsetResult& r,
+               CampaignResult& res) {
+  CampaignTally tally(c.targets, footprintOf(c, *limit.frame()));
+  for (std::size_t i = 0; i < limit.rows().size(); ++i)
+    if (limit.made()[i].level == 0) tally.add(limit.rows()[i]);
+  RunInfo info;
+  info.seed = plan.seed;
+  info.wall_time_s = res.wall_time_s;
+  info.threads = res.threads;
+  info.processes = res.processes;
+  info.samples_computed = r.evaluations - limit.kept();
+  Json summary = Json::parse(summaryJson(c, caseToJson(c), tally, info));
+  summary["subset_simulation"] = subsetJson(*c.monte_carlo->subset, r);
+  res.summary_json = jsonText(summary);
+  res.footprint = tally.footprint();
+}
+
+}  // namespace
+
 CampaignResult runSubsetCampaign(const Case& c, const CampaignOptions& opt, const CampaignPlan& plan,
                                  const CampaignSetup& setup) {
   const auto started = std::chrono::steady_clock::now();
@@ -188,56 +282,38 @@ CampaignResult runSubsetCampaign(const Case& c, const CampaignOptions& opt, cons
   res.rank = comm.rank();
   res.samples_requested = plan.n;
   if (comm.rank() != 0) return res;
+  // samples.csv grows by each batch (checkpointed); --resume keeps its rows for the replay.
   std::optional<OutputFolder> folder;
+  std::vector<SampleResult> kept;
   if (opt.write_outputs) {
-    std::vector<SampleResult> none;
-    folder.emplace(c, opt, plan);
-    folder->prepare(none);
+    folder.emplace(c, opt, plan, kSubsetColumns);
+    folder->prepare(kept);
   }
+  res.resumed_from = static_cast<std::int64_t>(kept.size());
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
-  const SubsetSpec& spec = *c.monte_carlo->subset;
-  SubsetOptions so;
-  so.p0 = spec.p0;
-  so.samples_per_level = spec.samples_per_level;
-  so.max_levels = spec.max_levels;
-  so.seed = plan.seed;
-  SubsetLimitState limit(c, opt, setup);
-  SubsetResult r;
+  SubsetLimitState limit(c, opt, setup, folder ? &*folder : nullptr, std::move(kept));
   try {
-    r = subsetSimulation(plan.varied, so, [&](const SubsetBatch& b, std::vector<double>& g) { limit(b, g); });
-  } catch (const SubsetUnreachable& e) {
-    throw InputError("monte_carlo.subset: " + std::string(e.what()) + ": too few trajectories cross the stop plane " +
-                     "(the others, impacts or t_max, are infinitely far from the target); check stop.plane and " +
-                     "integration.t_max, or raise samples_per_level (" + spec.loc.str() + ")");
+    const SubsetResult r = runLevels(c, plan, limit);
+    res.threads = limit.threads();
+    res.particle_steps = limit.steps();
+    res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    summarize(c, plan, limit, r, res);
+    if (folder) {
+      folder->closeSamples();
+      if (res.footprint) writeFootprintCsv(folder->dir() / "footprint.csv", *res.footprint);
+      writeFileAtomic(folder->dir() / "summary.json", res.summary_json);
+      folder->finish(static_cast<std::int64_t>(limit.rows().size()), false);
+      if (c.output.plots && opt.plots) runPlots(c.output.dir, opt.quiet);
+    }
+    res.subset = CampaignResult::SubsetEstimate{c.monte_carlo->subset->target, r.probability, r.cov,
+                                                static_cast<int>(r.levels.size()), r.evaluations};
+  } catch (const WriteError& e) {
+    // The checkpoint and the rows before it stay valid: the run can go on once there is room.
+    throw WriteError(std::string(e.what()) + "; once there is room, --resume completes the campaign from the rows " +
+                     "written so far");
   }
-  // summary.json's tallies (counts, targets, footprint) are level 0's: plain Monte Carlo draws.
-  CampaignTally tally(c.targets, footprintOf(c, *limit.frame()));
-  for (const Evaluated& e : limit.evaluated())
-    if (e.level == 0) tally.add(e.row);
-  res.threads = limit.threads();
-  res.particle_steps = limit.steps();
-  res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  RunInfo info;
-  info.seed = plan.seed;
-  info.wall_time_s = res.wall_time_s;
-  info.threads = res.threads;
-  info.processes = res.processes;
-  info.samples_computed = r.evaluations;
-  Json summary = Json::parse(summaryJson(c, caseToJson(c), tally, info));
-  summary["subset_simulation"] = subsetJson(spec, r);
-  res.summary_json = jsonText(summary);
-  res.footprint = tally.footprint();
-  if (folder) {
-    folder->closeSamples();
-    writeFileAtomic(folder->dir() / "samples.csv", samplesText(c, limit.evaluated()));
-    if (res.footprint) writeFootprintCsv(folder->dir() / "footprint.csv", *res.footprint);
-    writeFileAtomic(folder->dir() / "summary.json", res.summary_json);
-    folder->finish(r.evaluations, false);
-    if (c.output.plots && opt.plots) runPlots(c.output.dir, opt.quiet);
-  }
-  for (Evaluated& e : limit.evaluated())
-    if (e.level == 0) res.samples.push_back(std::move(e.row));
-  res.subset = CampaignResult::SubsetEstimate{spec.target, r.probability, r.cov, static_cast<int>(r.levels.size()), r.evaluations};
+  for (std::size_t i = 0; i < limit.rows().size(); ++i)
+    if (limit.made()[i].level == 0) res.samples.push_back(std::move(limit.rows()[i]));
   return res;
 }
 

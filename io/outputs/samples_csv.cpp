@@ -99,6 +99,13 @@ SampleResult parseRow(const std::vector<std::string>& f, const fs::path& path, s
   return r;
 }
 
+/// The header line with the extra columns after `reason`.
+std::string headerWith(const std::string& header, const std::vector<std::string>& extra_columns) {
+  std::string h = header;
+  for (const std::string& c : extra_columns) h += ',' + csvField(c);
+  return h;
+}
+
 }  // namespace
 
 std::vector<std::string> SamplesCsvWriter::columns(const std::vector<std::string>& varied_keys,
@@ -155,18 +162,21 @@ std::string samplesCsvRow(const SampleResult& r) {
 
 SamplesCsvWriter::SamplesCsvWriter(const fs::path& path, std::vector<std::string> varied_keys,
                                    std::vector<std::string> target_names, Mode mode,
-                                   std::vector<std::string> criterion_columns, std::vector<std::string> region_columns)
+                                   std::vector<std::string> criterion_columns, std::vector<std::string> region_columns,
+                                   std::vector<std::string> extra_columns)
     : path_(path),
       varied_keys_(std::move(varied_keys)),
       target_names_(std::move(target_names)),
       criterion_columns_(std::move(criterion_columns)),
-      region_columns_(std::move(region_columns)) {
+      region_columns_(std::move(region_columns)),
+      extra_columns_(std::move(extra_columns)) {
   if (path_.has_parent_path()) {
     std::error_code ec;
     fs::create_directories(path_.parent_path(), ec);
     if (ec) throw WriteError(path_.string() + ": cannot create its folder: " + ec.message());
   }
-  const std::string header = samplesCsvHeader(varied_keys_, target_names_, criterion_columns_, region_columns_);
+  const std::string header =
+      headerWith(samplesCsvHeader(varied_keys_, target_names_, criterion_columns_, region_columns_), extra_columns_);
   if (mode == Mode::Resume && fs::exists(path_)) keepRowsOf(readWholeFile(path_), header);
   open(bytes_ == 0, header);
 }
@@ -207,9 +217,9 @@ void SamplesCsvWriter::open(bool new_file, const std::string& header) {
   }
 }
 
-SamplesCsvWriter::SamplesCsvWriter(const Case& c, Mode mode)
+SamplesCsvWriter::SamplesCsvWriter(const Case& c, Mode mode, std::vector<std::string> extra_columns)
     : SamplesCsvWriter(fs::path(c.output.dir) / "samples.csv", variedKeys(c), targetNames(c), mode,
-                       criterionColumnNames(c.targets), regionColumnNames(c.release.region)) {}
+                       criterionColumnNames(c.targets), regionColumnNames(c.release.region), std::move(extra_columns)) {}
 
 SamplesCsvWriter::~SamplesCsvWriter() {
   if (fd_ >= 0) ::close(fd_);
@@ -221,6 +231,7 @@ SamplesCsvWriter::SamplesCsvWriter(SamplesCsvWriter&& o) noexcept
       target_names_(std::move(o.target_names_)),
       criterion_columns_(std::move(o.criterion_columns_)),
       region_columns_(std::move(o.region_columns_)),
+      extra_columns_(std::move(o.extra_columns_)),
       fd_(std::exchange(o.fd_, -1)),
       rows_(o.rows_),
       bytes_(o.bytes_),
@@ -236,6 +247,7 @@ SamplesCsvWriter& SamplesCsvWriter::operator=(SamplesCsvWriter&& o) noexcept {
     target_names_ = std::move(o.target_names_);
     criterion_columns_ = std::move(o.criterion_columns_);
     region_columns_ = std::move(o.region_columns_);
+    extra_columns_ = std::move(o.extra_columns_);
     fd_ = std::exchange(o.fd_, -1);
     rows_ = o.rows_;
     bytes_ = o.bytes_;
@@ -246,8 +258,11 @@ SamplesCsvWriter& SamplesCsvWriter::operator=(SamplesCsvWriter&& o) noexcept {
   return *this;
 }
 
-void SamplesCsvWriter::write(std::span<const SampleResult> chunk) {
+void SamplesCsvWriter::write(std::span<const SampleResult> chunk, std::span<const std::string> extra_fields) {
   if (fd_ < 0) throw Error(path_.string() + ": write after close");
+  if (extra_fields.size() != (extra_columns_.empty() ? 0 : chunk.size()))
+    throw Error(path_.string() + ": " + std::to_string(extra_fields.size()) + " rows of extra fields for " +
+                std::to_string(chunk.size()) + " rows and " + std::to_string(extra_columns_.size()) + " extra columns");
   std::string text;
   std::int64_t next = rows_;
   for (const auto& r : chunk) {
@@ -263,6 +278,7 @@ void SamplesCsvWriter::write(std::span<const SampleResult> chunk) {
                   std::to_string(target_names_.size()) + ", " + std::to_string(criterion_columns_.size()) + " and " +
                   std::to_string(region_columns_.size()));
     text += samplesCsvRow(r);
+    if (!extra_fields.empty()) text += extra_fields[static_cast<std::size_t>(next - rows_)];
     text += '\n';
     ++next;
   }
@@ -323,16 +339,19 @@ void SamplesCsvWriter::close() {
 std::vector<SampleResult> readSamplesCsv(const fs::path& path, const std::vector<std::string>& varied_keys,
                                          const std::vector<std::string>& target_names,
                                          const std::vector<std::string>& criterion_columns,
-                                         const std::vector<std::string>& region_columns) {
+                                         const std::vector<std::string>& region_columns,
+                                         const std::vector<std::string>& extra_columns,
+                                         std::vector<std::vector<std::string>>* extra_fields) {
   const std::string text = readWholeFile(path);
-  const std::string header = samplesCsvHeader(varied_keys, target_names, criterion_columns, region_columns);
+  const std::string header =
+      headerWith(samplesCsvHeader(varied_keys, target_names, criterion_columns, region_columns), extra_columns);
   std::vector<SampleResult> out;
   std::size_t pos = text.find('\n');
   if (pos == std::string::npos) return out;  // no complete header: nothing kept
   if (std::string_view(text).substr(0, pos) != header)
     throw Error(path.string() + ": header differs from the case's columns (" + header + ")");
-  const std::size_t ncol =
-      1 + varied_keys.size() + 11 + target_names.size() + criterion_columns.size() + region_columns.size() + 1;
+  const std::size_t ncol = 1 + varied_keys.size() + 11 + target_names.size() + criterion_columns.size() +
+                           region_columns.size() + 1 + extra_columns.size();
   std::int64_t line_no = 1;
   std::vector<std::string> f;
   for (++pos; pos < text.size();) {
@@ -349,6 +368,7 @@ std::vector<SampleResult> readSamplesCsv(const fs::path& path, const std::vector
       throw Error(path.string() + ":" + std::to_string(line_no) + ": expected sample " + std::to_string(out.size()) +
                   ", got " + std::to_string(r.sample));
     out.push_back(std::move(r));
+    if (extra_fields) extra_fields->emplace_back(f.end() - static_cast<std::ptrdiff_t>(extra_columns.size()), f.end());
   }
   return out;
 }

@@ -23,6 +23,9 @@ namespace icetraj::io {
  * some target has criteria), the release region's columns when the case has one (x0, y0, z0[,
  * face]: regionColumnNames), then `reason` (the failure reason; empty unless status is failed).
  *
+ * A file may carry further columns after `reason` (extra_columns: subset simulation's level,
+ * chain, step and limit_state), whose fields each row's write gives as text.
+ *
  * @warning Mode::Truncate starts a new file. Mode::Resume keeps the rows already there (after
  *   checking the header, and cutting off a last row that an interruption left incomplete) and
  *   appends from sample rows(); read the kept rows back with readSamplesCsv.
@@ -32,12 +35,14 @@ class SamplesCsvWriter {
   enum class Mode { Truncate, Resume };
 
   /// @param criterion_columns the (target, criterion) columns (criterionColumnNames), in the
-  ///   order of SampleResult::criteria; @param region_columns regionColumnNames (SampleResult::release).
+  ///   order of SampleResult::criteria; @param region_columns regionColumnNames (SampleResult::release);
+  ///   @param extra_columns further columns after `reason`.
   SamplesCsvWriter(const std::filesystem::path& path, std::vector<std::string> varied_keys,
                    std::vector<std::string> target_names, Mode mode = Mode::Truncate,
-                   std::vector<std::string> criterion_columns = {}, std::vector<std::string> region_columns = {});
-  /// output.dir/samples.csv for a case: its monte_carlo.vary keys and target names.
-  explicit SamplesCsvWriter(const Case& c, Mode mode = Mode::Truncate);
+                   std::vector<std::string> criterion_columns = {}, std::vector<std::string> region_columns = {},
+                   std::vector<std::string> extra_columns = {});
+  /// output.dir/samples.csv for a case: its monte_carlo.vary keys and target names (and extra_columns).
+  explicit SamplesCsvWriter(const Case& c, Mode mode = Mode::Truncate, std::vector<std::string> extra_columns = {});
   ~SamplesCsvWriter();
   SamplesCsvWriter(const SamplesCsvWriter&) = delete;
   SamplesCsvWriter& operator=(const SamplesCsvWriter&) = delete;
@@ -49,8 +54,9 @@ class SamplesCsvWriter {
   /// syncs the file to the disk (they survive a crash of the machine, or its power, too; close()
   /// syncs as well). Throws icetraj::Error for a row of the wrong shape, WriteError naming the
   /// file when the disk refuses the rows (full, a size limit): the file is then cut back to the
-  /// rows before the chunk, and rows() and synced() still say what it holds.
-  void write(std::span<const SampleResult> chunk);
+  /// rows before the chunk, and rows() and synced() still say what it holds. With extra columns,
+  /// extra_fields[k] is row k's further fields, each after its comma (",3,1,0.25"); else empty.
+  void write(std::span<const SampleResult> chunk, std::span<const std::string> extra_fields = {});
   void write(const SampleResult& r) { write(std::span<const SampleResult>(&r, 1)); }
   static constexpr double kSyncSeconds = 10;
   /// Syncs the rows written so far to the disk now (WriteError when the disk refuses).
@@ -80,7 +86,7 @@ class SamplesCsvWriter {
 
  private:
   std::filesystem::path path_;
-  std::vector<std::string> varied_keys_, target_names_, criterion_columns_, region_columns_;
+  std::vector<std::string> varied_keys_, target_names_, criterion_columns_, region_columns_, extra_columns_;
   int fd_ = -1;  // opened for appending; no user-space buffer: what write() returned is in the file
   std::int64_t rows_ = 0, bytes_ = 0;
   std::uint64_t digest_ = fnv1a({});
@@ -101,10 +107,13 @@ std::string samplesCsvRow(const SampleResult& r);
 /**
  * Reads the complete rows of a samples.csv (for --resume), criterion flags included; a last line
  * without its newline is ignored. Throws icetraj::Error when the header differs from the one these keys and targets give.
+ * With extra_columns (after `reason`), each row's fields of them go to (*extra_fields)[row].
  */
 std::vector<SampleResult> readSamplesCsv(const std::filesystem::path& path, const std::vector<std::string>& varied_keys,
                                          const std::vector<std::string>& target_names,
                                          const std::vector<std::string>& criterion_columns = {},
-                                         const std::vector<std::string>& region_columns = {});
+                                         const std::vector<std::string>& region_columns = {},
+                                         const std::vector<std::string>& extra_columns = {},
+                                         std::vector<std::vector<std::string>>* extra_fields = nullptr);
 
 }  // namespace icetraj::io

@@ -22,3 +22,11 @@ foreach(mode size_limit_rows size_limit_late full_disk read_only)
                    ${PROJECT_SOURCE_DIR}/cases/uniform_2d_square_mc.yaml ${PROJECT_BINARY_DIR}/faults/output_${mode} 4000)
   set_tests_properties(faults_output_${mode} PROPERTIES LABELS faults TIMEOUT 300 SKIP_RETURN_CODE 77)
 endforeach()
+
+# Subset simulation (monte_carlo.method: subset_simulation) killed at five random moments and
+# resumed: samples.csv grows by each level and chain step, and --resume replays the algorithm,
+# taking the kept rows' trajectories, to the uninterrupted run's outputs byte for byte.
+add_test(NAME faults_kill_resume_subset
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh $<TARGET_FILE:icetraj-batch>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/subset_rare.yaml ${PROJECT_BINARY_DIR}/faults/kill_resume_subset 0 5)
+set_tests_properties(faults_kill_resume_subset PROPERTIES LABELS faults TIMEOUT 300 PASS_REGULAR_EXPRESSION "kill_resume: PASSED")

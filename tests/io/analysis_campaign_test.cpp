@@ -12,6 +12,7 @@
 #include "io/case/case_file.hpp"
 #include "io/common/detail/json.hpp"
 #include "kernel/error.hpp"
+#include "vacuum_subset_case.hpp"
 
 namespace icetraj::io {
 namespace {
@@ -171,27 +172,7 @@ TEST(SubsetCampaign, VacuumFlightGivesTheNormalTail) {
   constexpr int kSeeds = 8;
   double sum = 0, sum2 = 0, cov = 0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
-    const std::string text = R"(schema: 1
-model: 3dof
-flowfield: {type: uniform, velocity: [0, 0, 0]}
-gravity: [0, 0, 0]
-fragment: {shape: square_plate, length: 0.1 m, thickness: 0.01 m}
-aero: {model: none}
-release: {position: [0, 0, 0], velocity: [20 m/s, 0, 0]}
-integration: {dt: 2e-3 s, t_max: 2 s}
-stop: {plane: {axis: x, at: 10 m}}
-targets:
-  - name: strip
-    circle: {center: [10 m, 12.5 m, 0], diameter: 20 m}
-monte_carlo:
-  seed: )" + std::to_string(seed) + R"(
-  method: subset_simulation
-  subset: {target: strip, samples_per_level: 1000}
-  vary:
-    release.position[1]: {normal: [0 m, 0.5 m]}
-    release.velocity[1]: {normal: [0 m/s, 1 m/s]}
-output: {trajectories: 0}
-)";
+    const std::string text = vacuumSubsetCase(seed, 1000, false);
     const CampaignResult r = runCampaign(parseCase(text, "vacuum.yaml"), inMemory());
     ASSERT_TRUE(r.subset);
     sum += r.subset->probability;
@@ -236,28 +217,7 @@ TEST(SubsetCampaign, ACriterionNarrowsTheEventAsTheAnalyticTailSays) {
   constexpr int kSeeds = 6;
   double sum = 0, cov = 0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
-    const std::string text = R"(schema: 1
-model: 3dof
-flowfield: {type: uniform, velocity: [0, 0, 0]}
-gravity: [0, 0, 0]
-fragment: {shape: square_plate, length: 0.1 m, thickness: 0.01 m}
-aero: {model: none}
-release: {position: [0, 0, 0], velocity: [20 m/s, 0, 0]}
-integration: {dt: 2e-3 s, t_max: 2 s}
-stop: {plane: {axis: x, at: 10 m}}
-targets:
-  - name: strip
-    circle: {center: [10 m, 12.5 m, 0], diameter: 20 m}
-    criteria: [{name: fast, speed: ">= 20.155644 m/s"}]
-monte_carlo:
-  seed: )" + std::to_string(seed) + R"(
-  method: subset_simulation
-  subset: {target: strip, criterion: fast, samples_per_level: 1000}
-  vary:
-    release.position[1]: {normal: [0 m, 0.5 m]}
-    release.velocity[1]: {normal: [0 m/s, 1 m/s]}
-output: {trajectories: 0}
-)";
+    const std::string text = vacuumSubsetCase(seed, 1000, true);
     const CampaignResult r = runCampaign(parseCase(text, "vacuum_fast.yaml"), inMemory());
     ASSERT_TRUE(r.subset);
     sum += r.subset->probability;

@@ -35,6 +35,7 @@
 #include "io/outputs/outputs.hpp"
 #include "io/campaign/sampling.hpp"
 #include "io/results/tally.hpp"
+#include "vacuum_subset_case.hpp"
 #include "kernel/batch.hpp"
 #include "kernel/flowfield.hpp"
 #include "kernel/integrator.hpp"
@@ -1005,6 +1006,82 @@ TEST(CampaignResume, CompletesAnInterruptedRunWithTheSameOutputs) {
     o.resume = true;
     EXPECT_EQ(runCampaign(c, o).resumed_from, 3000);
     expectSameOutputs(ref, cut);
+  }
+}
+
+// monte_carlo.method: subset_simulation writes samples.csv batch by batch (level 0, then each
+// chain step), with its level, chain, step and limit_state; --resume replays the algorithm and
+// takes the kept rows' trajectories instead of integrating them. The vacuum flight of
+// analysis_campaign_test.cpp with its criterion (its margin is in the limit state, its column in
+// samples.csv before the subset's own).
+std::string subsetVacuumCase(int seed) { return vacuumSubsetCase(seed, 200, true); }
+
+TEST(CampaignResume, SubsetSimulationReplaysTheKeptRows) {
+  const Case c = parseCase(subsetVacuumCase(3), "t.yaml");
+  const fs::path ref = freshDir("resume_subset_ref"), cut = freshDir("resume_subset_cut");
+  const CampaignResult whole = runCampaign(c, writing(ref, 2, 128));
+  ASSERT_TRUE(whole.subset);
+  const std::int64_t total = whole.subset->trajectories;
+  ASSERT_GT(whole.subset->levels, 2);
+  const std::string csv = slurp(ref / "samples.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')).substr(csv.find(",strip,strip.fast,reason,level,chain,step,limit_state")),
+            ",strip,strip.fast,reason,level,chain,step,limit_state");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), total + 1);
+  // Cut inside level 0, at its end, inside a chain step of level 1 and inside the last level;
+  // resumed with other batch sizes.
+  for (const std::int64_t rows : {std::int64_t{3}, std::int64_t{200}, std::int64_t{200 + 27}, total - 7}) {
+    SCOPED_TRACE(rows);
+    runCampaign(c, writing(cut, 1, 64));
+    interrupt(cut, rows, std::max<std::int64_t>(0, rows - 5));
+    CampaignOptions o = writing(cut, 2, rows % 2 ? 1000 : 33);
+    o.resume = true;
+    const CampaignResult r = runCampaign(c, o);
+    EXPECT_EQ(r.resumed_from, rows);
+    ASSERT_TRUE(r.subset);
+    EXPECT_EQ(r.subset->trajectories, total);
+    EXPECT_EQ(r.subset->probability, whole.subset->probability);
+    EXPECT_EQ(r.samples.size(), 200u);  // level 0's rows
+    EXPECT_LT(r.particle_steps, whole.particle_steps);  // the kept rows were not integrated again
+    expectSameOutputs(ref, cut);
+  }
+  // Resuming a finished campaign changes nothing; another seed's checkpoint is refused.
+  CampaignOptions o = writing(cut, 2, 64);
+  o.resume = true;
+  EXPECT_EQ(runCampaign(c, o).resumed_from, total);
+  expectSameOutputs(ref, cut);
+  const std::string e = inputErrorOf(parseCase(subsetVacuumCase(4), "t.yaml"), o);
+  EXPECT_NE(e.find("it was started with seed 3, this run has seed 4"), std::string::npos) << e;
+  expectSameOutputs(ref, cut);
+}
+
+// A kept row that the replay does not make where samples.csv says (an edited file whose
+// checkpoint has no synced record) is refused, naming the row.
+TEST(CampaignResume, SubsetSimulationRefusesARowMadeElsewhere) {
+  const Case c = parseCase(subsetVacuumCase(3), "t.yaml");
+  const fs::path d = freshDir("resume_subset_edited");
+  runCampaign(c, writing(d, 2, 128));
+  interrupt(d, 250, 240);
+  dropSyncedRecord(d);
+  std::string csv = slurp(d / "samples.csv");
+  const std::string row = "\n210,";
+  const std::size_t at = csv.find(row);
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t end = csv.find('\n', at + 1);
+  std::string line = csv.substr(at + 1, end - at - 1);
+  // Its step field (the one before limit_state, the last) from 1 to 7.
+  const std::size_t before_g = line.rfind(','), before_step = line.rfind(',', before_g - 1);
+  ASSERT_EQ(line.substr(before_step + 1, before_g - before_step - 1), "1");
+  line.replace(before_step + 1, before_g - before_step - 1, "7");
+  csv.replace(at + 1, end - at - 1, line);
+  std::ofstream(d / "samples.csv", std::ios::binary | std::ios::trunc) << csv;
+  CampaignOptions o = writing(d, 2, 64);
+  o.resume = true;
+  try {
+    runCampaign(c, o);
+    FAIL() << "an edited samples.csv was resumed";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("samples.csv row 210 says level 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("step 7"), std::string::npos) << e.what();
   }
 }
 

@@ -22,7 +22,7 @@ struct CampaignRun;
 
 /// The analysis part of the plan: the Saltelli design's rows (n = N (d + 2)), subset
 /// simulation's checks. InputError naming the key and line for fewer than 2 design dimensions
-/// (sensitivity), none (subset simulation), or --resume of a subset simulation.
+/// (sensitivity) or none (subset simulation).
 void planAnalysis(const Case& c, const CampaignOptions& opt, CampaignPlan& plan);
 
 /// The campaign's design: the plan's method, or with a sensitivity analysis the Saltelli rows
@@ -63,7 +63,8 @@ double criterionMargin(const Case& c, std::size_t target, const std::string& cri
 /// Runs icetraj-plot on an output folder (a warning when it fails; campaign_outputs.cpp).
 void runPlots(const std::string& dir, bool quiet);
 
-/// monte_carlo.method: subset_simulation, run whole (subset_campaign.cpp).
+/// monte_carlo.method: subset_simulation, its levels on rank 0, samples.csv written as each batch
+/// is done and --resume replaying the kept rows (subset_campaign.cpp).
 CampaignResult runSubsetCampaign(const Case& c, const CampaignOptions& opt, const CampaignPlan& plan,
                                  const CampaignSetup& setup);
 

@@ -40,6 +40,11 @@ void removeStaleTemporaries(const std::filesystem::path& dir);
 class OutputFolder {
  public:
   OutputFolder(const Case& c, const CampaignOptions& opt, const CampaignPlan& plan);
+  /// A folder whose samples.csv has further columns after `reason` and as many rows as the run
+  /// makes, not plan.n (subset simulation: its levels' trajectories, with their level, chain,
+  /// step and limit state). prepare() then resizes samples to the kept rows, and keptExtra()
+  /// holds their further fields.
+  OutputFolder(const Case& c, const CampaignOptions& opt, const CampaignPlan& plan, std::vector<std::string> extra_columns);
 
   /// Makes and locks the folder. A fresh run removes the previous run's outputs (refused while
   /// the folder holds an interrupted campaign, unless opt.overwrite) and starts samples.csv; a
@@ -47,8 +52,13 @@ class OutputFolder {
   /// samples[0, kept). Returns kept. Throws InputError for a folder this run may not use.
   std::int64_t prepare(std::vector<SampleResult>& samples);
 
-  /// Appends consecutive rows to samples.csv.
-  void append(std::span<const SampleResult> rows) { writer_->write(rows); }
+  /// Appends consecutive rows to samples.csv (with extra columns, each row's further fields:
+  /// SamplesCsvWriter::write).
+  void append(std::span<const SampleResult> rows, std::span<const std::string> extra_fields = {}) {
+    writer_->write(rows, extra_fields);
+  }
+  /// The further fields of the rows a resume kept (extra columns only).
+  const std::vector<std::vector<std::string>>& keptExtra() const { return kept_extra_; }
   /// checkpoint.json after samples.csv holds samples_done rows (complete: false; finish() says).
   void checkpoint(std::int64_t samples_done, bool stopped_early);
   /// Closes samples.csv (synced): every row is on the disk.
@@ -69,6 +79,8 @@ class OutputFolder {
   FolderLock lock_;   // held to the end of the run
   Checkpoint ck_;
   std::optional<SamplesCsvWriter> writer_;
+  std::vector<std::string> extra_columns_;            // none: plan.n rows of the usual columns
+  std::vector<std::vector<std::string>> kept_extra_;  // their fields in the kept rows
 };
 
 }  // namespace icetraj::io::detail
