@@ -170,6 +170,16 @@ monte_carlo:
     release.velocity[1]: {normal: [0, 1]}
 output: {trajectories: 0, plots: false}
 ")
+# Every rank integrates its part of each batch (level 0, then each chain step); 3 ranks an uneven one.
 icetraj_mpi_run(subset_np1 0 ${_mpi_out}/subset_case.yaml mpi_subset --threads 2 --quiet --no-plots)
 icetraj_mpi_run(subset_np2 2 ${_mpi_out}/subset_case.yaml mpi_subset --threads 1 --quiet --no-plots)
-icetraj_mpi_compare(subset_np1_np2 subset_np1 subset_np2 mpi_subset samples.csv footprint.csv)
+icetraj_mpi_run(subset_np3 3 ${_mpi_out}/subset_case.yaml mpi_subset --threads 1 --quiet --no-plots --batch-size 7)
+icetraj_mpi_compare(subset_np1_np2 subset_np1 subset_np2 mpi_subset samples.csv footprint.csv checkpoint.json)
+icetraj_mpi_compare(subset_np1_np3 subset_np1 subset_np3 mpi_subset samples.csv footprint.csv checkpoint.json)
+# The 1-process subset run cut to its first 732 rows (level 0's 500 and part of level 1's chain
+# steps) and the synced record, summary and footprint removed, completed by 2 ranks with --resume
+# (the kept rows replayed, the rest shared): the outputs equal the uninterrupted run's.
+add_test(NAME mpi_subset_resume_np2
+         COMMAND sh -c "rm -rf '${_mpi_out}/subset_resume' && cp -r '${_mpi_out}/subset_np1' '${_mpi_out}/subset_resume' && head -n 733 '${_mpi_out}/subset_np1/samples.csv' > '${_mpi_out}/subset_resume/samples.csv' && sed -i '/samples_csv_synced/,/}/d' '${_mpi_out}/subset_resume/checkpoint.json' && rm '${_mpi_out}/subset_resume/summary.json' '${_mpi_out}/subset_resume/footprint.csv' && ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe --bind-to none -np 2 '$<TARGET_FILE:icetraj-batch>' '${_mpi_out}/subset_case.yaml' --threads 1 --no-plots --resume --out '${_mpi_out}/subset_resume' && cmp '${_mpi_out}/subset_np1/samples.csv' '${_mpi_out}/subset_resume/samples.csv' && cmp '${_mpi_out}/subset_np1/footprint.csv' '${_mpi_out}/subset_resume/footprint.csv' && cmp '${_mpi_out}/subset_np1/checkpoint.json' '${_mpi_out}/subset_resume/checkpoint.json'")
+set_tests_properties(mpi_subset_resume_np2 PROPERTIES LABELS mpi TIMEOUT 300 FIXTURES_REQUIRED mpi_subset RUN_SERIAL TRUE
+                     PASS_REGULAR_EXPRESSION "resumed: 732 samples kept" FAIL_REGULAR_EXPRESSION "differ;EOF on;error")

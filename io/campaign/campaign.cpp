@@ -60,27 +60,10 @@ namespace {
 /// Rank 0 prepares the output folder (or reads the rows a resume keeps); every rank learns how
 /// it went and how many rows were kept, and rethrows rank 0's error.
 void prepareOutputFolder(CampaignRun& run) {
-  int status = 0;  // 0 ok, 1 InputError, 2 other error
-  std::string message;
-  if (run.root && run.opt.write_outputs) {
-    try {
-      run.folder.emplace(run.c, run.opt, run.plan);
-      run.kept = run.folder->prepare(run.res.samples);
-    } catch (const InputError& e) {
-      status = 1;
-      message = e.what();
-    } catch (const std::exception& e) {
-      status = 2;
-      message = e.what();
-    }
-  }
-  if (run.comm.on()) {
-    run.comm.bcast(&status, sizeof status);
-    run.comm.bcast(message);
-    run.comm.bcast(&run.kept, sizeof run.kept);
-  }
-  if (status == 1) throw InputError(message);
-  if (status == 2) throw Error(message);
+  run.kept = prepareOnRoot(run.comm, run.root && run.opt.write_outputs, [&run] {
+    run.folder.emplace(run.c, run.opt, run.plan);
+    return run.folder->prepare(run.res.samples);
+  });
   run.res.resumed_from = run.kept;
 }
 

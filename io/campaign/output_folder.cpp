@@ -175,4 +175,29 @@ void OutputFolder::finish(std::int64_t samples_done, bool stopped_early) {
 
 void OutputFolder::writeCheckpoint() { writeFileAtomic(checkpoint_path_, checkpointJson(ck_)); }
 
+std::int64_t prepareOnRoot(Comm& comm, bool here, const std::function<std::int64_t()>& prepare) {
+  int status = 0;  // 0 ok, 1 InputError, 2 other error
+  std::string message;
+  std::int64_t kept = 0;
+  if (here) {
+    try {
+      kept = prepare();
+    } catch (const InputError& e) {
+      status = 1;
+      message = e.what();
+    } catch (const std::exception& e) {
+      status = 2;
+      message = e.what();
+    }
+  }
+  if (comm.on()) {
+    comm.bcast(&status, sizeof status);
+    comm.bcast(message);
+    comm.bcast(&kept, sizeof kept);
+  }
+  if (status == 1) throw InputError(message);
+  if (status == 2) throw Error(message);
+  return kept;
+}
+
 }  // namespace icetraj::io::detail

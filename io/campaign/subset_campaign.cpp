@@ -5,9 +5,10 @@
 // each trajectory's limit state is the signed distance of its crossing point to the target (with a
 // criterion: the larger of that distance over the target's size and the criterion's margin).
 //
-// Rank 0 runs every level (under mpirun the other ranks have nothing to do); the batches are
-// ordered by the algorithm, each trajectory's inputs depend on its point only, so the result is the
-// same for any thread count and batch size. samples.csv and checkpoint.json follow each batch, and
+// Under mpirun every rank runs the levels and integrates its part of each batch, rank 0 gathers
+// the rows and sends every rank their limit states; the batches are ordered by the algorithm, each
+// trajectory's inputs depend on its point only, so the result is the same for any thread count,
+// batch size and rank count. samples.csv and checkpoint.json follow each batch, and
 // --resume replays the algorithm, taking the trajectories samples.csv kept from it.
 #include <omp.h>
 
@@ -55,17 +56,22 @@ std::string subsetFields(const Made& m) {
 }
 
 /// What a subset campaign's limit state needs, and every trajectory it integrated, in evaluation
-/// order. With an output folder each batch's rows go to samples.csv as it is done, then the
-/// checkpoint; a resume replays the algorithm, whose batches come in the same order with the same
-/// points (Philox streams keyed by seed, level, chain, step, input), and takes the trajectories of
-/// the rows samples.csv kept instead of integrating them again.
+/// order. Every rank runs the algorithm; each batch's trajectories still to do are shared out in
+/// contiguous parts, one per rank, gathered on rank 0, which computes their g and sends it to
+/// every rank, so that all follow the same chains. On rank 0 with an output folder each batch's
+/// rows go to samples.csv as it is done, then the checkpoint; a resume replays the algorithm, whose
+/// batches come in the same order with the same points (Philox streams keyed by seed, level,
+/// chain, step, input), and takes the trajectories of the rows samples.csv kept instead of
+/// integrating them again.
 class SubsetLimitState {
  public:
-  SubsetLimitState(const Case& c, const CampaignOptions& opt, const CampaignSetup& setup, OutputFolder* folder,
-                   std::vector<SampleResult> kept)
+  /// kept: the rows a resume kept (rank 0), of kept_count (every rank).
+  SubsetLimitState(const Case& c, const CampaignOptions& opt, const CampaignSetup& setup, Comm& comm,
+                   OutputFolder* folder, std::vector<SampleResult> kept, std::int64_t kept_count)
       : c_(c), opt_(opt), setup_(setup), spec_(*c.monte_carlo->subset),
         frame_(c.stop.plane ? std::optional<PlaneFrame>(makePlaneFrame(*c.stop.plane)) : std::nullopt),
-        dims_(c.model == kernel::Model::Dof3 ? 1 : 2), folder_(folder), kept_(std::move(kept)),
+        dims_(c.model == kernel::Model::Dof3 ? 1 : 2), comm_(comm), root_(comm.rank() == 0), folder_(folder),
+        kept_(std::move(kept)), kept_count_(static_cast<std::size_t>(kept_count)),
         threads_(omp_get_max_threads()) {  // (what a pass gets, also when a resume leaves none to run)
     ICETRAJ_CHECK(frame_.has_value(), "subset simulation without a stop plane (planAnalysis refuses it)");
     const auto it = std::find_if(c.targets.begin(), c.targets.end(), [&](const TargetSpec& t) { return t.name == spec_.target; });
@@ -74,66 +80,80 @@ class SubsetLimitState {
     budget_.where = where(c);
   }
 
-  /// The batch's g: its kept rows replayed, the others integrated as one pass and written.
+  /// The batch's g: its kept rows replayed, the others integrated (this rank's part) and, on
+  /// rank 0, gathered and written.
   void operator()(const SubsetBatch& b, std::vector<double>& g) {
-    const std::size_t first = rows_.size(), count = b.count();
-    if (!opt_.quiet && b.level != last_level_)
+    const std::size_t first = made_.size(), count = b.count();
+    if (!opt_.quiet && root_ && b.level != last_level_)
       std::fprintf(stderr, "icetraj: subset simulation level %d (%zu trajectories before it)\n", b.level, first);
     last_level_ = b.level;
-    const std::size_t replayed = std::min(count, kept_.size() > first ? kept_.size() - first : 0);
-    for (std::size_t k = 0; k < replayed; ++k) replay(b, k);
-    if (replayed < count) integrate(b, replayed);
+    const std::size_t replayed = std::min(count, kept_count_ > first ? kept_count_ - first : 0);
     g.assign(count, 0);
-    for (std::size_t k = 0; k < count; ++k) g[k] = made_[first + k].g;
+    if (root_)
+      for (std::size_t k = 0; k < replayed; ++k) g[k] = replay(b, k);
+    // This rank's part of the rest: [lo, hi) of the batch.
+    const std::size_t todo = count - replayed, r = static_cast<std::size_t>(comm_.rank()), n = static_cast<std::size_t>(comm_.size());
+    const std::size_t lo = replayed + todo * r / n, hi = replayed + todo * (r + 1) / n;
+    std::vector<SampleResult> mine = integrate(b, first, lo, hi);
+    if (root_) {
+      gather(first + count, mine);
+      for (std::size_t k = replayed; k < count; ++k) g[k] = limitState(rows_[first + k]);
+    } else {
+      comm_.isend(packChunk(static_cast<std::int64_t>(first), mine), 0, kTagChunk);
+      comm_.waitAll();
+    }
+    if (comm_.on()) comm_.bcast(g.data(), static_cast<int>(count * sizeof(double)));
+    for (std::size_t k = 0; k < count; ++k) made_.push_back({b.level, b.chain[k], b.step[k], g[k]});
     if (folder_ && replayed < count) record(first + replayed);
   }
 
   /// Throws when samples.csv kept more rows than the algorithm made (another run's, or edited).
   void checkEveryKeptRowReplayed() const {
-    if (kept_.size() > rows_.size())
-      throw Error("cannot resume " + c_.output.dir + ": samples.csv has " + std::to_string(kept_.size()) +
-                  " rows, this subset simulation makes " + std::to_string(rows_.size()) + "; run without --resume to start over");
+    if (kept_count_ > made_.size())
+      throw Error("cannot resume " + c_.output.dir + ": samples.csv has " + std::to_string(kept_count_) +
+                  " rows, this subset simulation makes " + std::to_string(made_.size()) + "; run without --resume to start over");
   }
 
+  /// Every trajectory's row (rank 0; the other ranks hold none).
   std::vector<SampleResult>& rows() { return rows_; }
   const std::vector<Made>& made() const { return made_; }
-  std::int64_t kept() const { return static_cast<std::int64_t>(kept_.size()); }
+  std::int64_t kept() const { return static_cast<std::int64_t>(kept_count_); }
   const std::optional<PlaneFrame>& frame() const { return frame_; }
+  /// This rank's particle steps.
   std::int64_t steps() const { return steps_; }
   int threads() const { return threads_; }
 
  private:
-  /// Batch point k from the kept row of its evaluation index: it must have been made where the
-  /// replay makes it.
-  void replay(const SubsetBatch& b, std::size_t k) {
+  /// Batch point k's g from the kept row of its evaluation index (rank 0): it must have been
+  /// made where the replay makes it.
+  double replay(const SubsetBatch& b, std::size_t k) {
     const std::size_t i = rows_.size();
     const std::vector<std::string>& f = folder_->keptExtra()[i];
-    Made m{b.level, b.chain[k], b.step[k], 0};
+    const Made m{b.level, b.chain[k], b.step[k], 0};
     char* end = nullptr;
-    m.g = std::strtod(f[3].c_str(), &end);
+    const double g = std::strtod(f[3].c_str(), &end);
     if (f[0] != std::to_string(m.level) || f[1] != std::to_string(m.chain) || f[2] != std::to_string(m.step) || end == f[3].c_str() || *end)
       throw Error("cannot resume " + c_.output.dir + ": samples.csv row " + std::to_string(i) + " says level " + f[0] + ", chain " +
                   f[1] + ", step " + f[2] + ", limit_state " + f[3] + "; the replay is at level " + std::to_string(m.level) +
                   ", chain " + std::to_string(m.chain) + ", step " + std::to_string(m.step) + "; run without --resume to start over");
     rows_.push_back(std::move(kept_[i]));
-    made_.push_back(m);
+    return g;
   }
 
-  /// Batch points [from, count) integrated as one lane-engine pass; rows and g appended.
-  void integrate(const SubsetBatch& b, std::size_t from) {
-    const auto first = static_cast<std::int64_t>(rows_.size()) - static_cast<std::int64_t>(from);
-    const auto count = static_cast<std::int64_t>(b.count()), todo = count - static_cast<std::int64_t>(from);
+  /// Batch points [lo, hi) integrated as one lane-engine pass (sample first + k for point k).
+  std::vector<SampleResult> integrate(const SubsetBatch& b, std::size_t first, std::size_t lo, std::size_t hi) {
+    std::vector<SampleResult> out(hi - lo);
+    if (hi == lo) return out;
     const std::size_t d = b.d;
     std::vector<double> u(b.z.size());
     // u = Phi(z), kept inside (0, 1): past z = 8.2 Phi rounds to 1, whose quantile is infinite.
     for (std::size_t k = 0; k < u.size(); ++k) u[k] = std::clamp(normalCdf(b.z[k]), 0x1.0p-1000, 1.0 - 0x1.0p-53);
-    const SampleDesign points(SamplingMethod::Random, first + count, d,
-                              [&u, first, d](std::int64_t s, std::size_t j) { return u[static_cast<std::size_t>(s - first) * d + j]; });
-    std::vector<SampleResult> out(static_cast<std::size_t>(todo));
-    const std::int64_t at = first + static_cast<std::int64_t>(from);
+    const auto f = static_cast<std::int64_t>(first), at = static_cast<std::int64_t>(first + lo);
+    const SampleDesign points(SamplingMethod::Random, f + static_cast<std::int64_t>(b.count()), d,
+                              [&u, f, d](std::int64_t s, std::size_t j) { return u[static_cast<std::size_t>(s - f) * d + j]; });
     const std::atomic<std::int64_t> no_limit{std::numeric_limits<std::int64_t>::max()};
     LaneJob job;
-    job.count = todo;
+    job.count = static_cast<std::int64_t>(hi - lo);
     job.sample_at = [at](std::int64_t pos) { return at + pos; };
     job.record = [](std::int64_t) { return false; };
     job.finished = [&](std::int64_t i, SampleResult&& r) { out[static_cast<std::size_t>(i - at)] = std::move(r); };
@@ -141,15 +161,17 @@ class SubsetLimitState {
     job.limit = &no_limit;
     job.trajectory_budget = &budget_;
     const LaneSetup lanes{setup_, points, frame_, dims_};
-    const auto batch = std::max<std::size_t>(1, std::min<std::size_t>(opt_.batch_size, static_cast<std::size_t>(todo)));
-    const LaneStats st = runLanes(lanes, batch, no_trajectories_, job);
+    const LaneStats st = runLanes(lanes, std::max<std::size_t>(1, std::min<std::size_t>(opt_.batch_size, hi - lo)), no_trajectories_, job);
     steps_ += st.steps;
     threads_ = st.threads;
-    for (std::size_t k = 0; k < out.size(); ++k) {
-      const std::size_t p = from + k;
-      made_.push_back({b.level, b.chain[p], b.step[p], limitState(out[k])});
-      rows_.push_back(std::move(out[k]));
-    }
+    return out;
+  }
+
+  /// Rank 0: its own part and every other rank's into rows_[sample], rows_ grown to `end`.
+  void gather(std::size_t end, std::vector<SampleResult>& mine) {
+    rows_.resize(end);
+    for (SampleResult& r : mine) rows_[static_cast<std::size_t>(r.sample)] = std::move(r);
+    for (int k = 1; k < comm_.size(); ++k) unpackChunk(comm_.recv(comm_.probe(Comm::anySource(), kTagChunk)), rows_);
   }
 
   /// Rows [from, end) to samples.csv, then the checkpoint that counts them.
@@ -175,8 +197,11 @@ class SubsetLimitState {
   const SubsetSpec& spec_;
   const std::optional<PlaneFrame> frame_;
   const int dims_;
-  OutputFolder* folder_;            // none: no outputs
-  std::vector<SampleResult> kept_;  // the rows a resume kept (moved into rows_ as replayed)
+  Comm& comm_;
+  const bool root_;
+  OutputFolder* folder_;            // none: no outputs, or not rank 0
+  std::vector<SampleResult> kept_;  // the rows a resume kept (rank 0; moved into rows_ as replayed)
+  std::size_t kept_count_;          // how many (every rank)
   std::size_t target_ = 0;
   double scale_ = 1;
   TrajectoryBudget budget_;
@@ -281,21 +306,20 @@ CampaignResult runSubsetCampaign(const Case& c, const CampaignOptions& opt, cons
   res.processes = comm.size();
   res.rank = comm.rank();
   res.samples_requested = plan.n;
-  if (comm.rank() != 0) return res;
   // samples.csv grows by each batch (checkpointed); --resume keeps its rows for the replay.
   std::optional<OutputFolder> folder;
   std::vector<SampleResult> kept;
-  if (opt.write_outputs) {
+  res.resumed_from = prepareOnRoot(comm, comm.rank() == 0 && opt.write_outputs, [&] {
     folder.emplace(c, opt, plan, kSubsetColumns);
-    folder->prepare(kept);
-  }
-  res.resumed_from = static_cast<std::int64_t>(kept.size());
+    return folder->prepare(kept);
+  });
   if (opt.threads > 0) omp_set_num_threads(opt.threads);
-  SubsetLimitState limit(c, opt, setup, folder ? &*folder : nullptr, std::move(kept));
+  SubsetLimitState limit(c, opt, setup, comm, folder ? &*folder : nullptr, std::move(kept), res.resumed_from);
   try {
     const SubsetResult r = runLevels(c, plan, limit);
     res.threads = limit.threads();
-    res.particle_steps = limit.steps();
+    res.particle_steps = comm.on() ? comm.sumToRoot(limit.steps()) : limit.steps();
+    if (comm.rank() != 0) return res;  // (rank 0 holds the rows and writes the outputs)
     res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     summarize(c, plan, limit, r, res);
     if (folder) {

@@ -4,12 +4,14 @@
 // samples.csv and checkpoint.json as the chunks are done.
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "io/campaign/detail/checkpoint.hpp"
+#include "io/campaign/detail/mpi.hpp"
 #include "io/campaign/detail/plan.hpp"
 #include "io/outputs/samples_csv.hpp"
 
@@ -82,5 +84,10 @@ class OutputFolder {
   std::vector<std::string> extra_columns_;            // none: plan.n rows of the usual columns
   std::vector<std::vector<std::string>> kept_extra_;  // their fields in the kept rows
 };
+
+/// Runs prepare (which makes and prepares rank 0's folder and returns the rows a resume kept) where
+/// `here` (rank 0, writing outputs); every rank learns how it went and how many rows were kept
+/// (returned), and rethrows rank 0's error, so that no rank waits for a rank that gave up.
+std::int64_t prepareOnRoot(Comm& comm, bool here, const std::function<std::int64_t()>& prepare);
 
 }  // namespace icetraj::io::detail
