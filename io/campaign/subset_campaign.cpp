@@ -8,8 +8,8 @@
 // Under mpirun every rank runs the levels and integrates its part of each batch, rank 0 gathers
 // the rows and sends every rank their limit states; the batches are ordered by the algorithm, each
 // trajectory's inputs depend on its point only, so the result is the same for any thread count,
-// batch size and rank count. samples.csv and checkpoint.json follow each batch, and
-// --resume replays the algorithm, taking the trajectories samples.csv kept from it.
+// batch size and rank count. samples.csv and checkpoint.json follow each batch, and --resume
+// replays the algorithm, taking the trajectories samples.csv kept from it.
 #include <omp.h>
 
 #include <algorithm>
@@ -17,9 +17,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <span>
 #include <filesystem>
 #include <limits>
+#include <span>
 
 #include "io/analysis/subset_simulation.hpp"
 #include "io/campaign/detail/analysis.hpp"
@@ -253,10 +253,6 @@ Json subsetJson(const SubsetSpec& s, const SubsetResult& r) {
   }
   return j;
 }
-
-}  // namespace
-
-namespace {
 
 /// The levels of Au & Beck's algorithm, each batch through the limit state.
 SubsetResult runLevels(const Case& c, const CampaignPlan& plan, SubsetLimitState& limit) {
