@@ -63,9 +63,12 @@ ICETRAJ_INLINE void coefficients(int p, double s, double c, double& cl, double& 
   // Low piece: evaluate on a_w = alpha wrapped into (-90, 90]: cos(a_w) >= 0.
   const double sw = c >= 0.0 ? s : -s;
   const double cw = std::fabs(c);
-  constexpr double kClLowLimit = kClLow * kTanLowLimit;
-  const double cl_w = kClLow * sw / (cw > 1e-300 ? cw : 1e-300);
-  const double cl_low = cl_w > kClLowLimit ? kClLowLimit : (cl_w < -kClLowLimit ? -kClLowLimit : cl_w);
+  // |tan a_w| <= kTanLowLimit through the divisor: cw while |sw| / cw is within the limit (the
+  // same bits as sw / cw), |sw| / kTanLowLimit past it. One multiply and one max more than the
+  // division alone (a select on the quotient cost 5% of the 3/4-DOF step).
+  const double lim = std::fabs(s) * (1.0 / kTanLowLimit);
+  const double den = cw > lim ? cw : lim;
+  const double cl_low = kClLow * sw / (den > 1e-300 ? den : 1e-300);
   const double cd_low = kCdLow0 + kCdLow2 * cl_low * cl_low;
   const double cn_low = cd_low * sw + cl_low * cw;  // eq 3.60
   // High pieces: evaluate on a_r = alpha mod 180 in [0, 180): sin(a_r) >= 0.
