@@ -68,8 +68,13 @@ std::vector<std::string> designInputNames(const Case& c, const CampaignPlan& pla
   names.resize(std::min(names.size(), plan.varied));
   // release.region's deviates follow the varied keys' (campaign_plan.cpp): where along the region
   // the fragment is shed (one for a length, two for an area).
-  for (std::size_t j = names.size(), k = 0; j < plan.varied; ++j, ++k)
-    names.push_back(c.release.region ? "release.region[" + std::to_string(k) + "]" : "u" + std::to_string(j));
+  // (appended, not "literal" + to_string: GCC 12's -Wrestrict false positive, PR 105651)
+  for (std::size_t j = names.size(), k = 0; j < plan.varied; ++j, ++k) {
+    std::string name = c.release.region ? "release.region[" : "u";
+    name += std::to_string(c.release.region ? k : j);
+    if (c.release.region) name += ']';
+    names.push_back(std::move(name));
+  }
   return names;
 }
 
