@@ -50,4 +50,31 @@ inline EulerAngles eulerFromQuat(Quat q) {
   return {std::atan2(m[1][0], m[0][0]), std::asin(s), std::atan2(m[2][1], m[2][2])};
 }
 
+/// The unit quaternion (scalar first) of a rotation matrix: bodyToInertial's inverse, up to the
+/// sign of q (Shepperd's method: the largest of the four squared components first, for accuracy).
+inline Quat quatFromMatrix(const Mat3& m) {
+  const double tr = m[0][0] + m[1][1] + m[2][2];
+  Quat q;
+  if (tr >= m[0][0] && tr >= m[1][1] && tr >= m[2][2]) {
+    const double s = 2 * std::sqrt(1 + tr);
+    q = {s / 4, (m[2][1] - m[1][2]) / s, (m[0][2] - m[2][0]) / s, (m[1][0] - m[0][1]) / s};
+  } else if (m[0][0] >= m[1][1] && m[0][0] >= m[2][2]) {
+    const double s = 2 * std::sqrt(1 + m[0][0] - m[1][1] - m[2][2]);
+    q = {(m[2][1] - m[1][2]) / s, s / 4, (m[0][1] + m[1][0]) / s, (m[0][2] + m[2][0]) / s};
+  } else if (m[1][1] >= m[2][2]) {
+    const double s = 2 * std::sqrt(1 + m[1][1] - m[0][0] - m[2][2]);
+    q = {(m[0][2] - m[2][0]) / s, (m[0][1] + m[1][0]) / s, s / 4, (m[1][2] + m[2][1]) / s};
+  } else {
+    const double s = 2 * std::sqrt(1 + m[2][2] - m[0][0] - m[1][1]);
+    q = {(m[1][0] - m[0][1]) / s, (m[0][2] + m[2][0]) / s, (m[1][2] + m[2][1]) / s, s / 4};
+  }
+  return q;
+}
+
+/// The Hamilton product a b (scalar first): rotating by b, then by a.
+inline Quat quatProduct(const Quat& a, const Quat& b) {
+  return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3], a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+          a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1], a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
+}
+
 }  // namespace icetraj::kernel

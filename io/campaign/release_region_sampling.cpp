@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
 #include <tuple>
 
+#include "io/common/number_text.hpp"
 #include "kernel/error.hpp"
 #include "kernel/rotation.hpp"
 #include "kernel/vec3.hpp"
@@ -39,39 +39,6 @@ Vec3 surfaceTangent(const Vec3& n) {
   return norm(t) > 0.1 ? t : perpendicularPart(kY, n);
 }
 
-/// The quaternion (scalar first) of a rotation matrix (Shepperd's method: the largest of the
-/// four squared components first, for accuracy).
-kernel::Quat quatOfMatrix(const kernel::Mat3& m) {
-  const double tr = m[0][0] + m[1][1] + m[2][2];
-  kernel::Quat q;
-  if (tr >= m[0][0] && tr >= m[1][1] && tr >= m[2][2]) {
-    const double s = 2 * std::sqrt(1 + tr);
-    q = {s / 4, (m[2][1] - m[1][2]) / s, (m[0][2] - m[2][0]) / s, (m[1][0] - m[0][1]) / s};
-  } else if (m[0][0] >= m[1][1] && m[0][0] >= m[2][2]) {
-    const double s = 2 * std::sqrt(1 + m[0][0] - m[1][1] - m[2][2]);
-    q = {(m[2][1] - m[1][2]) / s, s / 4, (m[0][1] + m[1][0]) / s, (m[0][2] + m[2][0]) / s};
-  } else if (m[1][1] >= m[2][2]) {
-    const double s = 2 * std::sqrt(1 + m[1][1] - m[0][0] - m[2][2]);
-    q = {(m[0][2] - m[2][0]) / s, (m[0][1] + m[1][0]) / s, s / 4, (m[1][2] + m[2][1]) / s};
-  } else {
-    const double s = 2 * std::sqrt(1 + m[2][2] - m[0][0] - m[1][1]);
-    q = {(m[1][0] - m[0][1]) / s, (m[0][2] + m[2][0]) / s, (m[1][2] + m[2][1]) / s, s / 4};
-  }
-  return q;
-}
-
-/// The Hamilton product a b (scalar first): rotating by b, then by a.
-kernel::Quat quatProduct(const kernel::Quat& a, const kernel::Quat& b) {
-  return {a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3], a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-          a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1], a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]};
-}
-
-std::string fmtVec(const Vec3& v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << "[" << v[0] << ", " << v[1] << ", " << v[2] << "]";
-  return os.str();
-}
 
 /// A hull face of one boundary: its cell, local face and the file's cell id (the face id order).
 struct HullFaceRef {
@@ -129,7 +96,7 @@ RegionSampler::RegionSampler(const ReleaseRegion& r, bool planar, const std::str
     if (r.normal) {
       n = perpendicularPart(*r.normal, t);
       if (norm(n) == 0)
-        throw InputError("release.region.normal: " + fmtVec(*r.normal) + " lies along piece " + std::to_string(k) +
+        throw InputError("release.region.normal: " + messageVector(*r.normal) + " lies along piece " + std::to_string(k) +
                          " of the region, which then has no side to stand off to (" + where + ")");
     } else if (planar) {
       n = cross(kZ, t);  // the left side of A -> B in the x-y plane
@@ -174,8 +141,8 @@ RegionSampler::RegionSampler(const ReleaseRegion& r, const mesh::UnstructuredMes
   }
   if (pieces_.empty())
     throw InputError("release.region.box: no face of boundary \"" + r.boundary + "\" (" + std::to_string(faces.size()) +
-                     " faces, centroids from " + fmtVec(lo) + " to " + fmtVec(hi) + " m) has its centroid in the box " +
-                     (r.box ? fmtVec((*r.box)[0]) + " to " + fmtVec((*r.box)[1]) + " m" : std::string("(none)")) + " (" +
+                     " faces, centroids from " + messageVector(lo) + " to " + messageVector(hi) + " m) has its centroid in the box " +
+                     (r.box ? messageVector((*r.box)[0]) + " to " + messageVector((*r.box)[1]) + " m" : std::string("(none)")) + " (" +
                      SourceLoc{case_file, r.box_line > 0 ? r.box_line : r.boundary_line, 0}.str() + ")");
 }
 
@@ -239,7 +206,7 @@ void placeOnRegion(const ReleaseRegion& r, const RegionPoint& p, kernel::Model m
   const kernel::Quat own = release.quaternion ? *release.quaternion
                            : release.euler    ? kernel::quatFromEuler((*release.euler)[0], (*release.euler)[1], (*release.euler)[2])
                                               : kernel::Quat{1, 0, 0, 0};
-  release.quaternion = quatProduct(quatOfMatrix(frame), own);
+  release.quaternion = kernel::quatProduct(kernel::quatFromMatrix(frame), own);
   release.euler.reset();
 }
 

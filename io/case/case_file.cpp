@@ -23,6 +23,7 @@
 #include "io/case/detail/case_overrides.hpp"
 #include "io/case/detail/numeric_keys.hpp"
 #include "io/case/detail/shapes.hpp"
+#include "io/common/number_text.hpp"
 #include "kernel/error.hpp"
 #include "kernel/vec3.hpp"
 
@@ -364,13 +365,8 @@ std::string readPath(Ctx& ctx, const Val& v) {
 
 // Numbers in error messages: six significant digits, which a reader takes in at a glance (the
 // files icetraj writes use the round-trip form of io/common/number_text.hpp).
-std::string fmtNum(double x) {
-  std::ostringstream os;
-  os.precision(6);
-  os << x;
-  return os.str();
-}
-std::string fmtVec(const Vec3& v) { return "[" + fmtNum(v[0]) + ", " + fmtNum(v[1]) + ", " + fmtNum(v[2]) + "]"; }
+std::string fmtNum(double x) { return messageNumber(x); }
+std::string fmtVec(const Vec3& v) { return messageVector(v); }
 
 // ---------------------------------------------------------------------------------------------
 // Sections
@@ -1256,6 +1252,19 @@ void parseVary(const Ctx& ctx, const Val& v, const Case& c, MonteCarloSpec& mc) 
   }
 }
 
+/// A targets[].name, read at v: an error naming the line and the case's targets otherwise
+/// (the targets are parsed before monte_carlo).
+std::string readTargetName(const Ctx& ctx, const Val& v, const Case& c) {
+  const std::string name = readString(ctx, v, "a target name");
+  std::vector<std::string_view> names;
+  for (const TargetSpec& t : c.targets) names.push_back(t.name);
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    fail(ctx, v.path, v.line,
+         "no target is named \"" + name + "\"" +
+             (names.empty() ? std::string(" (the case has no targets)") : " (targets: " + join(names) + ")"));
+  return name;
+}
+
 /// monte_carlo.stop_when.criterion: one of the stop target's criteria (by name).
 std::string readStopCriterion(const Ctx& ctx, const Val& v, const Case& c, const std::string& target) {
   const std::string name = readString(ctx, v, "a criterion name");
@@ -1277,14 +1286,8 @@ SubsetSpec parseSubset(const Ctx& ctx, const Val& v, const Case& c) {
   SubsetSpec s;
   s.loc = SourceLoc{ctx.file, v.key_line, 0};
   const Val& tv = d.require("target", "the name of the target whose hit is the rare event");
-  s.target = readString(ctx, tv, "a target name");
+  s.target = readTargetName(ctx, tv, c);
   s.target_loc = sourceOf(ctx, tv.path, tv.line);
-  std::vector<std::string_view> names;
-  for (const TargetSpec& t : c.targets) names.push_back(t.name);
-  if (std::find(names.begin(), names.end(), s.target) == names.end())
-    fail(ctx, tv.path, tv.line,
-         "no target is named \"" + s.target + "\"" +
-             (names.empty() ? std::string(" (the case has no targets)") : " (targets: " + join(names) + ")"));
   if (const Val* q = d.find("criterion")) {
     s.criterion = readString(ctx, *q, "a criterion name of the target");
     s.criterion_loc = sourceOf(ctx, q->path, q->line);
@@ -1372,13 +1375,7 @@ void parseMonteCarlo(const Ctx& ctx, const Val& v, Case& c) {
     StopWhenSpec sw;
     sw.loc = SourceLoc{ctx.file, p->key_line, 0};
     const Val& tv = d.require("target", "the name of one of targets");
-    sw.target = readString(ctx, tv, "a target name");
-    std::vector<std::string_view> names;
-    for (const TargetSpec& t : c.targets) names.push_back(t.name);
-    if (std::find(names.begin(), names.end(), sw.target) == names.end())
-      fail(ctx, tv.path, tv.line,
-           "no target is named \"" + sw.target + "\"" +
-               (names.empty() ? std::string(" (the case has no targets)") : " (targets: " + join(names) + ")"));
+    sw.target = readTargetName(ctx, tv, c);
     if (const Val* q = d.find("criterion")) sw.criterion = readStopCriterion(ctx, *q, c, sw.target);
     const Val& hv = d.require("ci_halfwidth", "half-width of the 95% interval of the hit probability, e.g. 0.005");
     sw.ci_halfwidth = readQuantity(ctx, hv, kNone);

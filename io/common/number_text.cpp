@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <sstream>
 
 namespace icetraj::io {
 
@@ -21,6 +22,17 @@ std::string formatDouble(double v) {
   std::string s;
   appendDouble(s, v);
   return s;
+}
+
+std::string messageNumber(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+std::string messageVector(const std::array<double, 3>& v) {
+  return "[" + messageNumber(v[0]) + ", " + messageNumber(v[1]) + ", " + messageNumber(v[2]) + "]";
 }
 
 }  // namespace icetraj::io

@@ -70,6 +70,27 @@ TEST(Rotation, EulerQuaternionRoundTripAndMatrices) {
   }
 }
 
+TEST(Rotation, MatrixQuaternionAndProduct) {
+  // quatFromMatrix inverts bodyToInertial (up to the sign of q), and the Hamilton product of two
+  // quaternions is the product of their matrices: rotating by b, then by a.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ang(-3.0, 3.0), pit(-1.5, 1.5);
+  for (int i = 0; i < 1000; ++i) {
+    const ik::Quat a = ik::quatFromEuler(ang(rng), pit(rng), ang(rng));
+    const ik::Quat b = ik::quatFromEuler(ang(rng), pit(rng), ang(rng));
+    const ik::Quat back = ik::quatFromMatrix(ik::bodyToInertial(a));
+    const double sign = back[0] * a[0] + back[1] * a[1] + back[2] * a[2] + back[3] * a[3] < 0 ? -1.0 : 1.0;
+    for (int k = 0; k < 4; ++k) EXPECT_NEAR(sign * back[k], a[k], 1e-14);
+    const ik::Mat3 ab = ik::bodyToInertial(ik::quatProduct(a, b)), ma = ik::bodyToInertial(a), mb = ik::bodyToInertial(b);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) {
+        double x = 0;
+        for (int k = 0; k < 3; ++k) x += ma[r][k] * mb[k][c];
+        EXPECT_NEAR(ab[r][c], x, 1e-14);
+      }
+  }
+}
+
 TEST(Integrator, DragOnlySphereReachesTerminalVelocity) {
   // Vertical fall from rest in still air with quadratic drag:
   // v(t) = vt tanh(g t / vt), y(t) = -(vt^2/g) ln cosh(g t / vt), vt = sqrt(2 m g / (rho S CD)).
