@@ -32,7 +32,9 @@ std::string messageNumber(double v) {
 }
 
 std::string messageVector(const std::array<double, 3>& v) {
-  return "[" + messageNumber(v[0]) + ", " + messageNumber(v[1]) + ", " + messageNumber(v[2]) + "]";
+  std::string s = "[";  // (appended: GCC 12 warns -Wrestrict, a false positive, on "[" + std::string)
+  for (int k = 0; k < 3; ++k) (s += k ? ", " : "") += messageNumber(v[static_cast<std::size_t>(k)]);
+  return s + "]";
 }
 
 }  // namespace icetraj::io

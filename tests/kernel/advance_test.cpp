@@ -121,7 +121,9 @@ TEST(Advance, LanesOfDifferentTimesEachCatchUp) {
       EXPECT_EQ(alone.status(0), once.status(i));
     }
     for (std::size_t i = 0; i < t0.size(); ++i) {
-      if (once.status(i) == Status::Active) EXPECT_GT(once.time()[i] + cfg.dt, 0.12) << "lane " << i;
+      if (once.status(i) == Status::Active) {
+        EXPECT_GT(once.time()[i] + cfg.dt, 0.12) << "lane " << i;
+      }
     }
   }
 }
